@@ -1,0 +1,99 @@
+cmake_minimum_required(VERSION 3.16)
+project(ompl_scope VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+
+option(OMPL_SCOPE_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(OMPL_SCOPE_BUILD_BENCHMARKS "Build the Google Benchmark micro-benchmarks" ON)
+option(OMPL_SCOPE_SANITIZE "Build with AddressSanitizer + UndefinedBehaviorSanitizer" OFF)
+
+if(OMPL_SCOPE_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(ompl REQUIRED)
+find_package(fcl REQUIRED)
+find_package(octomap REQUIRED)
+find_package(dynamicEDT3D REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(yaml-cpp REQUIRED)
+find_package(Boost REQUIRED COMPONENTS serialization filesystem system)
+find_package(Threads REQUIRED)
+
+# OMPL 1.5.2 exports variables, not a target: wrap them once here.
+add_library(ompl_scope_ompl INTERFACE)
+target_include_directories(ompl_scope_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
+target_link_libraries(ompl_scope_ompl INTERFACE ${OMPL_LIBRARIES})
+
+file(GLOB_RECURSE OMPL_SCOPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/ompl_scope/*.cpp)
+add_library(ompl_scope SHARED ${OMPL_SCOPE_SOURCES})
+add_library(ompl_scope::ompl_scope ALIAS ompl_scope)
+target_include_directories(ompl_scope PUBLIC
+  $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
+  $<INSTALL_INTERFACE:include>)
+target_include_directories(ompl_scope SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
+target_link_libraries(ompl_scope PUBLIC
+  ompl_scope_ompl fcl Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${DYNAMICEDT3D_LIBRARIES}
+  Threads::Threads
+  PRIVATE yaml-cpp)
+target_compile_options(ompl_scope PRIVATE -Wall -Wextra)
+
+# Executables: one per benchmarks/*.cpp file.
+file(GLOB OMPL_SCOPE_TOOLS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
+foreach(src ${OMPL_SCOPE_TOOLS})
+  get_filename_component(name ${src} NAME_WE)
+  add_executable(${name} ${src})
+  target_link_libraries(${name} PRIVATE ompl_scope yaml-cpp)
+endforeach()
+
+if(OMPL_SCOPE_BUILD_BENCHMARKS)
+  find_package(benchmark QUIET)
+  if(benchmark_FOUND)
+    file(GLOB OMPL_SCOPE_MICRO CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/micro/*.cpp)
+    foreach(src ${OMPL_SCOPE_MICRO})
+      get_filename_component(name ${src} NAME_WE)
+      add_executable(${name} ${src})
+      target_link_libraries(${name} PRIVATE ompl_scope benchmark::benchmark)
+    endforeach()
+  endif()
+endif()
+
+if(OMPL_SCOPE_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  # Each tests/<stage>/test_*.cpp is one executable; e2e_*.cpp are end-to-end runs.
+  file(GLOB_RECURSE OMPL_SCOPE_TESTS CONFIGURE_DEPENDS
+       ${CMAKE_SOURCE_DIR}/tests/*/test_*.cpp ${CMAKE_SOURCE_DIR}/tests/*/e2e_*.cpp)
+  list(FILTER OMPL_SCOPE_TESTS EXCLUDE REGEX "/tests/downstream/")
+  foreach(src ${OMPL_SCOPE_TESTS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_link_libraries(${name} PRIVATE ompl_scope yaml-cpp GTest::gtest_main)
+    target_compile_definitions(${name} PRIVATE
+      OMPL_SCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+      OMPL_SCOPE_BINARY_DIR="${CMAKE_BINARY_DIR}")
+    if(name MATCHES "^e2e_")
+      set(labels e2e)
+    else()
+      set(labels unit)
+    endif()
+    gtest_discover_tests(${name} PROPERTIES LABELS ${labels} DISCOVERY_TIMEOUT 60)
+  endforeach()
+endif()
+
+include(GNUInstallDirs)
+install(TARGETS ompl_scope ompl_scope_ompl EXPORT ompl_scopeTargets
+  LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+install(DIRECTORY ompl_scope/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ompl_scope
+  FILES_MATCHING PATTERN "*.h")

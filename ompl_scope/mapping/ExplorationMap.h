@@ -1,0 +1,99 @@
+/* ompl_scope: the live exploration map: a dense unknown/free/occupied grid with per-frame change sets. */
+#pragma once
+
+#include "ompl_scope/world/Grid.h"
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <vector>
+
+namespace ompl_scope
+{
+    /** \brief State of one voxel of the exploration map. */
+    enum class Voxel : std::uint8_t
+    {
+        Unknown = 0,
+        Free = 1,
+        Occupied = 2
+    };
+
+    /** \brief One depth frame as rays: origin and end points; hit[i] says the ray ended on a
+        surface (its end cell becomes occupied) rather than at maximum range (free up to the end). */
+    struct DepthFrame
+    {
+        /** \brief Sensor origin (world, m). */
+        Eigen::Vector3d origin{0, 0, 0};
+        /** \brief Ray end points (world, m). */
+        std::vector<Eigen::Vector3f> ends;
+        /** \brief Per ray: 1 if it hit a surface, 0 if it reached max range. */
+        std::vector<std::uint8_t> hit;
+    };
+
+    /** \brief What one integrate() call changed. */
+    struct MapUpdate
+    {
+        /** \brief Linear indices of the cells whose state changed in this frame. */
+        std::vector<std::size_t> changed;
+        /** \brief AABB of the changed cells (empty when nothing changed). */
+        CellBox box;
+    };
+
+    /** \brief Dense voxel map of unknown / free / occupied over fixed bounds. Integration casts
+        every ray with a 3-D DDA: cells passed become free unless already occupied, the end cell of
+        a hit becomes occupied (a hit wins over free within and across frames, so perfect-sensor
+        surfaces are never erased). Coverage counts known cells in the task box. */
+    class ExplorationMap
+    {
+    public:
+        /** \brief Empty (all unknown) map over geom; task is the coverage/frontier box. */
+        ExplorationMap(const GridGeometry &geom, const Box3 &task);
+
+        /** \brief Grid geometry. */
+        const GridGeometry &geometry() const { return geom_; }
+        /** \brief Task box (m). */
+        const Box3 &taskBox() const { return task_; }
+        /** \brief Task box as cells (inclusive, clipped to the grid). */
+        const CellBox &taskCells() const { return taskCells_; }
+
+        /** \brief State of c; cells outside the grid read as Occupied (the map edge is a wall). */
+        Voxel state(const Cell &c) const
+        {
+            return geom_.inside(c) ? (Voxel)cells_[geom_.index(c)] : Voxel::Occupied;
+        }
+        /** \brief State by linear index (inside cells only). */
+        Voxel state(std::size_t i) const { return (Voxel)cells_[i]; }
+        /** \brief State of the cell holding p. */
+        Voxel stateAt(const Eigen::Vector3d &p) const { return state(geom_.cellOf(p)); }
+        /** \brief Sets one cell (records it in the pending change set). */
+        void set(const Cell &c, Voxel v);
+
+        /** \brief Casts the rays of a frame; returns the cells it changed and their AABB. */
+        const MapUpdate &integrate(const DepthFrame &frame);
+        /** \brief The last update (as returned by integrate). */
+        const MapUpdate &lastUpdate() const { return update_; }
+
+        /** \brief Known (free or occupied) cells inside the task box. */
+        std::size_t knownInTask() const { return knownInTask_; }
+        /** \brief Coverage in m^3: known cells in the task box times the voxel volume. */
+        double coverage() const { return knownInTask_ * geom_.res * geom_.res * geom_.res; }
+        /** \brief Raw states, indexed by GridGeometry::index. */
+        const std::vector<std::uint8_t> &data() const { return cells_; }
+
+        /** \brief True when the segment a-b crosses only free cells (DDA over every cell touched). */
+        bool segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
+        /** \brief True when every cell within radius r of p is free (unknown and occupied are not). */
+        bool sphereFree(const Eigen::Vector3d &p, double r) const;
+
+    private:
+        void record(std::size_t i, Voxel before, Voxel after, const Cell &c);
+
+        GridGeometry geom_;
+        Box3 task_;
+        CellBox taskCells_;
+        std::vector<std::uint8_t> cells_;
+        std::vector<std::uint32_t> stamp_;
+        std::uint32_t frame_{0};
+        std::size_t knownInTask_{0};
+        MapUpdate update_;
+    };
+}  // namespace ompl_scope

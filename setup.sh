@@ -1,0 +1,19 @@
+#!/usr/bin/env bash
+# Installs every Debian 12 package ompl_scope needs (idempotent; run as root).
+# Boost serialization/filesystem/system and ODE are listed because OMPL's CMake
+# config links them without depending on them.
+set -euo pipefail
+PKGS="build-essential cmake pkg-config libompl-dev ompl-demos libfcl-dev libccd-dev libeigen3-dev
+liboctomap-dev libdynamicedt3d-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
+libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-graph-dev libode-dev
+python3-matplotlib python3-numpy sqlite3"
+missing=""
+for p in $PKGS; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"
+done
+if [ -n "$missing" ]; then
+  SUDO=""; [ "$(id -u)" -ne 0 ] && SUDO="sudo"
+  echo "setup.sh: installing:$missing" >&2
+  $SUDO apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $SUDO apt-get install -y -qq --no-install-recommends $missing >&2
+fi
