@@ -64,8 +64,12 @@ namespace ompl_scope
         Voxel state(std::size_t i) const { return (Voxel)cells_[i]; }
         /** \brief State of the cell holding p. */
         Voxel stateAt(const Eigen::Vector3d &p) const { return state(geom_.cellOf(p)); }
-        /** \brief Sets one cell (records it in the pending change set). */
+        /** \brief Sets one cell (recorded in the pending change set until commit()). */
         void set(const Cell &c, Voxel v);
+        /** \brief Ends a batch of set() calls: the pending changes become lastUpdate(). */
+        const MapUpdate &commit();
+        /** \brief Back to all unknown. */
+        void reset();
 
         /** \brief Casts the rays of a frame; returns the cells it changed and their AABB. */
         const MapUpdate &integrate(const DepthFrame &frame);
@@ -95,5 +99,6 @@ namespace ompl_scope
         std::uint32_t frame_{0};
         std::size_t knownInTask_{0};
         MapUpdate update_;
+        MapUpdate pending_;
     };
 }  // namespace ompl_scope

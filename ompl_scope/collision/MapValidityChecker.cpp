@@ -1,0 +1,122 @@
+#include "ompl_scope/collision/MapValidityChecker.h"
+
+#include "ompl_scope/collision/StateSpace.h"
+
+#include <fcl/geometry/octree/octree.h>
+#include <fcl/geometry/shape/sphere.h>
+#include <fcl/narrowphase/collision.h>
+#include <fcl/narrowphase/collision_object.h>
+#include <octomap/OcTree.h>
+
+#include <ompl/base/SpaceInformation.h>
+
+#include <cmath>
+
+namespace ob = ompl::base;
+
+namespace ompl_scope
+{
+    struct MapValidityChecker::FclState
+    {
+        std::size_t revision{(std::size_t)-1};
+        std::unique_ptr<fcl::CollisionObjectd> octree;
+        std::unique_ptr<fcl::CollisionObjectd> sphere;
+    };
+
+    MapValidityChecker::MapValidityChecker(const ob::SpaceInformationPtr &si, const ExplorationMap &map,
+                                           OctomapMirror &mirror, double radius)
+      : ob::StateValidityChecker(si), map_(map), mirror_(mirror), radius_(radius), fcl_(new FclState)
+    {
+        fcl_->sphere = std::make_unique<fcl::CollisionObjectd>(std::make_shared<fcl::Sphered>(radius));
+    }
+
+    MapValidityChecker::~MapValidityChecker() = default;
+
+    bool MapValidityChecker::isValid(const ob::State *s) const
+    {
+        return isValid(statePosition(s));
+    }
+
+    bool MapValidityChecker::isValid(const Eigen::Vector3d &p) const
+    {
+        // The dense test covers unknown space (which FCL calls free) and is cheap; FCL then
+        // confirms against the occupied leaves of the mirror.
+        if (!map_.sphereFree(p, radius_))
+            return false;
+        return !fclCollides(p);
+    }
+
+    bool MapValidityChecker::fclCollides(const Eigen::Vector3d &p) const
+    {
+        std::lock_guard<std::mutex> lock(mutex_);
+        if (fcl_->revision != mirror_.revision())
+        {
+            // fcl::OcTree keeps a live pointer but copies thresholds and bounds at construction.
+            auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(mirror_.tree()));
+            fcl_->octree = std::make_unique<fcl::CollisionObjectd>(geom);
+            fcl_->octree->computeAABB();
+            fcl_->revision = mirror_.revision();
+        }
+        if (mirror_.tree()->size() == 0)
+            return false;
+        ++fclQueries_;
+        fcl_->sphere->setTranslation(p);
+        fcl_->sphere->computeAABB();
+        fcl::CollisionRequestd req(1, false);
+        fcl::CollisionResultd res;
+        fcl::collide(fcl_->sphere.get(), fcl_->octree.get(), req, res);
+        return res.isCollision();
+    }
+
+    bool MapValidityChecker::segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+    {
+        const double step = 0.5 * map_.geometry().res;
+        const double len = (b - a).norm();
+        const int n = std::max(1, (int)std::ceil(len / step));
+        if (!isValid(b))
+            return false;
+        for (int i = 0; i < n; ++i)
+            if (!isValid(a + (b - a) * ((double)i / n)))
+                return false;
+        return true;
+    }
+
+    MapMotionValidator::MapMotionValidator(const ob::SpaceInformationPtr &si,
+                                           std::shared_ptr<const MapValidityChecker> checker)
+      : ob::MotionValidator(si), checker_(std::move(checker))
+    {
+    }
+
+    bool MapMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2) const
+    {
+        const bool ok = checker_->segmentValid(statePosition(s1), statePosition(s2));
+        if (ok)
+            ++valid_;
+        else
+            ++invalid_;
+        return ok;
+    }
+
+    bool MapMotionValidator::checkMotion(const ob::State *s1, const ob::State *s2,
+                                         std::pair<ob::State *, double> &lastValid) const
+    {
+        const Eigen::Vector3d a = statePosition(s1), b = statePosition(s2);
+        const double step = 0.5 * checker_->resolution();
+        const int n = std::max(1, (int)std::ceil((b - a).norm() / step));
+        for (int i = 1; i <= n; ++i)
+        {
+            const double f = (double)i / n;
+            if (!checker_->isValid(a + (b - a) * f))
+            {
+                const double fl = (double)(i - 1) / n;
+                if (lastValid.first != nullptr)
+                    si_->getStateSpace()->interpolate(s1, s2, fl, lastValid.first);
+                lastValid.second = fl;
+                ++invalid_;
+                return false;
+            }
+        }
+        ++valid_;
+        return true;
+    }
+}  // namespace ompl_scope

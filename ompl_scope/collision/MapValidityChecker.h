@@ -1,0 +1,71 @@
+/* ompl_scope: state validity on the known map: FCL sphere vs the OctoMap mirror, unknown is invalid. */
+#pragma once
+
+#include "ompl_scope/mapping/ExplorationMap.h"
+#include "ompl_scope/mapping/OctomapMirror.h"
+
+#include <ompl/base/MotionValidator.h>
+#include <ompl/base/StateValidityChecker.h>
+
+#include <memory>
+#include <mutex>
+
+namespace ompl_scope
+{
+    /** \brief A state is valid when the vehicle sphere (radius a parameter, default 0.2 m) touches
+        no occupied voxel (an FCL collide of a sphere with the OctoMap mirror) and no unknown voxel
+        (FCL treats unknown as free, so the dense map is asked for every cell the sphere
+        overlaps). Cells outside the map are invalid. */
+    class MapValidityChecker : public ompl::base::StateValidityChecker
+    {
+    public:
+        /** \brief Checker on map and its mirror (both must outlive it). */
+        MapValidityChecker(const ompl::base::SpaceInformationPtr &si, const ExplorationMap &map,
+                           OctomapMirror &mirror, double radius = 0.2);
+        ~MapValidityChecker() override;
+
+        /** \brief OMPL entry point: position of s checked as isValid(p). */
+        bool isValid(const ompl::base::State *s) const override;
+        /** \brief True when a sphere of the vehicle radius at p is in known free space. */
+        bool isValid(const Eigen::Vector3d &p) const;
+        /** \brief True when the dense map alone says the sphere at p is free (no FCL query). */
+        bool isFreeInGrid(const Eigen::Vector3d &p) const { return map_.sphereFree(p, radius_); }
+        /** \brief True when the straight segment a-b is valid, checked every half voxel. */
+        bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
+        /** \brief Map resolution (m). */
+        double resolution() const { return map_.geometry().res; }
+        /** \brief Vehicle radius (m). */
+        double radius() const { return radius_; }
+        /** \brief Number of FCL collide queries made so far. */
+        std::size_t fclQueries() const { return fclQueries_; }
+
+    private:
+        struct FclState;
+        bool fclCollides(const Eigen::Vector3d &p) const;
+
+        const ExplorationMap &map_;
+        OctomapMirror &mirror_;
+        double radius_;
+        mutable std::size_t fclQueries_{0};
+        mutable std::mutex mutex_;  // FCL objects are rebuilt lazily; OMPL may call from threads
+        std::unique_ptr<FclState> fcl_;
+    };
+
+    /** \brief Motion validator whose resolution is half a voxel (OMPL's default is a fraction of
+        the space extent, about 0.57 m on a 40 m map: coarser than the walls). */
+    class MapMotionValidator : public ompl::base::MotionValidator
+    {
+    public:
+        /** \brief Validator using checker for the segment tests. */
+        MapMotionValidator(const ompl::base::SpaceInformationPtr &si,
+                           std::shared_ptr<const MapValidityChecker> checker);
+        /** \brief True when the straight motion is valid. */
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2) const override;
+        /** \brief As above; reports the last valid state and its fraction along the motion. */
+        bool checkMotion(const ompl::base::State *s1, const ompl::base::State *s2,
+                         std::pair<ompl::base::State *, double> &lastValid) const override;
+
+    private:
+        std::shared_ptr<const MapValidityChecker> checker_;
+    };
+}  // namespace ompl_scope

@@ -1,0 +1,330 @@
+#include "ompl_scope/frontier/Frontier.h"
+
+#include <Eigen/Eigenvalues>
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+namespace ompl_scope
+{
+    namespace
+    {
+        const int kN6[6][3] = {{1, 0, 0}, {-1, 0, 0}, {0, 1, 0}, {0, -1, 0}, {0, 0, 1}, {0, 0, -1}};
+    }
+
+    FrontierManager::FrontierManager(const ExplorationMap &map, const DepthCamera &camera, double radius,
+                                     const FrontierConfig &config)
+      : map_(map), camera_(camera), radius_(radius), config_(config), flag_(map.geometry().size(), 0),
+        label_(map.geometry().size(), -1)
+    {
+    }
+
+    void FrontierManager::reset()
+    {
+        std::fill(flag_.begin(), flag_.end(), 0);
+        std::fill(label_.begin(), label_.end(), -1);
+        nFrontier_ = 0;
+        clusters_.clear();
+        removed_.clear();
+        added_.clear();
+        groupOf_.clear();
+        nextId_ = 0;
+        nextGroup_ = 0;
+    }
+
+    const FrontierCluster *FrontierManager::find(int id) const
+    {
+        for (const auto &c : clusters_)
+            if (c.id == id)
+                return &c;
+        return nullptr;
+    }
+
+    bool FrontierManager::computeFlag(const Cell &c) const
+    {
+        if (!map_.taskCells().contains(c) || map_.state(c) != Voxel::Free)
+            return false;
+        const GridGeometry &g = map_.geometry();
+        for (const auto &d : kN6)
+        {
+            const Cell n(c.x() + d[0], c.y() + d[1], c.z() + d[2]);
+            if (g.inside(n) && map_.state(n) == Voxel::Unknown)
+                return true;
+        }
+        return false;
+    }
+
+    void FrontierManager::update(const MapUpdate &upd)
+    {
+        removed_.clear();
+        added_.clear();
+        const GridGeometry &g = map_.geometry();
+        // 1. Flags change only at changed cells and their 6-neighbours.
+        std::vector<std::size_t> dirty;
+        std::unordered_set<std::size_t> seen;
+        seen.reserve(upd.changed.size() * 4);
+        for (std::size_t i : upd.changed)
+        {
+            const Cell c = g.cellOfIndex(i);
+            for (int k = -1; k < 6; ++k)
+            {
+                const Cell n = k < 0 ? c : Cell(c.x() + kN6[k][0], c.y() + kN6[k][1], c.z() + kN6[k][2]);
+                if (!g.inside(n))
+                    continue;
+                const std::size_t j = g.index(n);
+                if (!seen.insert(j).second)
+                    continue;
+                const std::uint8_t f = computeFlag(n) ? 1 : 0;
+                if (f != flag_[j])
+                {
+                    flag_[j] = f;
+                    nFrontier_ += f ? 1 : -1;
+                    dirty.push_back(j);
+                }
+            }
+        }
+        if (dirty.empty())
+            return;
+        // 2. Groups touched: owners of dirty cells and of frontier cells next to new frontier.
+        std::unordered_set<int> groups;
+        auto ownerGroup = [&](std::size_t j) {
+            if (label_[j] >= 0)
+                groups.insert(groupOf_[label_[j]]);
+        };
+        for (std::size_t j : dirty)
+        {
+            ownerGroup(j);
+            if (!flag_[j])
+                continue;
+            const Cell c = g.cellOfIndex(j);
+            for (int dz = -1; dz <= 1; ++dz)
+                for (int dy = -1; dy <= 1; ++dy)
+                    for (int dx = -1; dx <= 1; ++dx)
+                    {
+                        const Cell n(c.x() + dx, c.y() + dy, c.z() + dz);
+                        if (g.inside(n))
+                            ownerGroup(g.index(n));
+                    }
+        }
+        // 3. Remove those groups; their still-frontier cells and the dirty ones seed the rescan.
+        std::vector<FrontierCluster> old;
+        std::vector<std::size_t> seeds;
+        for (auto it = clusters_.begin(); it != clusters_.end();)
+        {
+            if (groups.count(it->group))
+            {
+                for (std::size_t j : it->cells)
+                {
+                    label_[j] = -1;
+                    if (flag_[j])
+                        seeds.push_back(j);
+                }
+                groupOf_.erase(it->id);
+                old.push_back(std::move(*it));
+                it = clusters_.erase(it);
+            }
+            else
+                ++it;
+        }
+        for (std::size_t j : dirty)
+            if (flag_[j] && label_[j] < 0)
+                seeds.push_back(j);
+        // 4. 26-connected components over unlabelled frontier cells.
+        const int kVisiting = -2;  // visited mark kept in label_ during the scan
+        std::vector<FrontierCluster> fresh;
+        for (std::size_t s : seeds)
+        {
+            if (!flag_[s] || label_[s] != -1)
+                continue;
+            std::vector<std::size_t> comp{s}, stack{s};
+            label_[s] = kVisiting;
+            while (!stack.empty())
+            {
+                const Cell c = g.cellOfIndex(stack.back());
+                stack.pop_back();
+                for (int dz = -1; dz <= 1; ++dz)
+                    for (int dy = -1; dy <= 1; ++dy)
+                        for (int dx = -1; dx <= 1; ++dx)
+                        {
+                            const Cell n(c.x() + dx, c.y() + dy, c.z() + dz);
+                            if (!g.inside(n))
+                                continue;
+                            const std::size_t j = g.index(n);
+                            if (flag_[j] && label_[j] == -1)
+                            {
+                                label_[j] = kVisiting;
+                                comp.push_back(j);
+                                stack.push_back(j);
+                            }
+                        }
+            }
+            if ((int)comp.size() < config_.min_cluster_size)
+            {
+                for (std::size_t j : comp)
+                    label_[j] = -1;
+                continue;
+            }
+            const int group = nextGroup_++;
+            const std::size_t first = fresh.size();
+            buildCluster(std::move(comp), fresh);
+            for (std::size_t k = first; k < fresh.size(); ++k)
+                fresh[k].group = group;
+        }
+        // 5. Keep ids (and viewpoints) of clusters whose cells are unchanged.
+        for (auto &o : old)
+            std::sort(o.cells.begin(), o.cells.end());
+        std::vector<bool> reused(old.size(), false);
+        for (auto &c : fresh)
+        {
+            std::sort(c.cells.begin(), c.cells.end());
+            bool found = false;
+            for (std::size_t k = 0; k < old.size() && !found; ++k)
+                if (!reused[k] && old[k].cells == c.cells)
+                {
+                    reused[k] = found = true;
+                    c.id = old[k].id;
+                    c.viewpoints = std::move(old[k].viewpoints);
+                }
+            if (!found)
+            {
+                c.id = nextId_++;
+                computeViewpoints(c);
+                added_.push_back(c.id);
+            }
+            for (std::size_t j : c.cells)
+                label_[j] = c.id;
+            groupOf_[c.id] = c.group;
+            clusters_.push_back(std::move(c));
+        }
+        for (std::size_t k = 0; k < old.size(); ++k)
+            if (!reused[k])
+                removed_.push_back(old[k].id);
+    }
+
+    void FrontierManager::buildCluster(std::vector<std::size_t> cells, std::vector<FrontierCluster> &out) const
+    {
+        FrontierCluster c;
+        c.cells = std::move(cells);
+        finishCluster(c);
+        // FUEL's split: a cluster wider than split_xy is cut across its principal xy axis.
+        double worst = 0;
+        for (const auto &s : c.samples)
+            worst = std::max(worst, (s - c.mean).head<2>().norm());
+        if (worst <= config_.split_xy || c.cells.size() < 2)
+        {
+            out.push_back(std::move(c));
+            return;
+        }
+        const GridGeometry &g = map_.geometry();
+        Eigen::Matrix2d cov = Eigen::Matrix2d::Zero();
+        for (std::size_t j : c.cells)
+        {
+            const Eigen::Vector2d d = (g.center(g.cellOfIndex(j)) - c.mean).head<2>();
+            cov += d * d.transpose();
+        }
+        Eigen::SelfAdjointEigenSolver<Eigen::Matrix2d> es(cov);
+        const Eigen::Vector2d axis = es.eigenvectors().col(1);
+        std::vector<std::size_t> a, b;
+        for (std::size_t j : c.cells)
+            (((g.center(g.cellOfIndex(j)) - c.mean).head<2>().dot(axis) >= 0) ? a : b).push_back(j);
+        if (a.empty() || b.empty())
+        {
+            out.push_back(std::move(c));
+            return;
+        }
+        buildCluster(std::move(a), out);
+        buildCluster(std::move(b), out);
+    }
+
+    void FrontierManager::finishCluster(FrontierCluster &c) const
+    {
+        const GridGeometry &g = map_.geometry();
+        c.mean.setZero();
+        c.box = CellBox();
+        std::unordered_set<long long> lattice;
+        c.samples.clear();
+        for (std::size_t j : c.cells)
+        {
+            const Cell cell = g.cellOfIndex(j);
+            const Eigen::Vector3d p = g.center(cell);
+            c.mean += p;
+            c.box.extend(cell);
+            const long long kx = (long long)std::floor(p.x() / config_.downsample) & 0x1FFFFF;
+            const long long ky = (long long)std::floor(p.y() / config_.downsample) & 0x1FFFFF;
+            const long long kz = (long long)std::floor(p.z() / config_.downsample) & 0x1FFFFF;
+            if (lattice.insert((kx << 42) | (ky << 21) | kz).second)
+                c.samples.push_back(p);
+        }
+        c.mean /= (double)c.cells.size();
+    }
+
+    double FrontierManager::facingYaw(const Eigen::Vector3d &p, const std::vector<Eigen::Vector3d> &samples)
+    {
+        double sx = 0, sy = 0;
+        for (const auto &s : samples)
+        {
+            const Eigen::Vector2d d = (s - p).head<2>();
+            const double n = d.norm();
+            if (n > 1e-9)
+            {
+                sx += d.x() / n;
+                sy += d.y() / n;
+            }
+        }
+        return std::atan2(sy, sx);
+    }
+
+    int FrontierManager::visibleCount(const Eigen::Vector3d &p, double yaw,
+                                      const std::vector<Eigen::Vector3d> &samples) const
+    {
+        int n = 0;
+        for (const auto &s : samples)
+            if (camera_.inFrustum(p, yaw, s) && map_.segmentFree(p, s))
+                ++n;
+        return n;
+    }
+
+    void FrontierManager::computeViewpoints(FrontierCluster &c) const
+    {
+        c.viewpoints.clear();
+        const GridGeometry &g = map_.geometry();
+        const Box3 mb = g.bounds();
+        const Box3 &task = map_.taskBox();
+        const double clear = radius_ + config_.vp_margin;
+        const int minVis = std::max(1, std::min(config_.min_visible, (int)c.samples.size() / 2));
+        // Heights: the cluster's own, and mid task height when far from it (floor/ceiling frontiers).
+        std::vector<double> heights{c.mean.z()};
+        const double mid = 0.5 * (task.min.z() + task.max.z());
+        if (std::abs(mid - c.mean.z()) > 0.4)
+            heights.push_back(mid);
+        const double dphi = config_.vp_dphi_deg * M_PI / 180.0;
+        for (double z0 : heights)
+        {
+            const double z = std::clamp(z0, mb.min.z() + clear, mb.max.z() - clear);
+            for (int ri = 0; ri < config_.vp_rings; ++ri)
+            {
+                const double r = config_.vp_rings > 1 ? config_.vp_r_min + (config_.vp_r_max - config_.vp_r_min) * ri /
+                                                                              (config_.vp_rings - 1)
+                                                      : config_.vp_r_min;
+                for (double phi = 0; phi < 2 * M_PI - 1e-9; phi += dphi)
+                {
+                    const Eigen::Vector3d p(c.mean.x() + r * std::cos(phi), c.mean.y() + r * std::sin(phi), z);
+                    if (!mb.contains(p) || !map_.sphereFree(p, clear))
+                        continue;
+                    Viewpoint v;
+                    v.position = p;
+                    v.yaw = facingYaw(p, c.samples);
+                    v.gain = visibleCount(p, v.yaw, c.samples);
+                    if (v.gain >= minVis)
+                        c.viewpoints.push_back(v);
+                }
+            }
+        }
+        std::stable_sort(c.viewpoints.begin(), c.viewpoints.end(),
+                         [](const Viewpoint &a, const Viewpoint &b) { return a.gain > b.gain; });
+        if ((int)c.viewpoints.size() > config_.max_viewpoints)
+            c.viewpoints.resize(config_.max_viewpoints);
+        (void)g;
+    }
+}  // namespace ompl_scope

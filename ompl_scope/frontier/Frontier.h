@@ -1,0 +1,120 @@
+/* ompl_scope: incremental frontier cells, clusters and viewpoints, shared by every planner. */
+#pragma once
+
+#include "ompl_scope/mapping/ExplorationMap.h"
+#include "ompl_scope/sensing/DepthCamera.h"
+
+#include <unordered_map>
+#include <vector>
+
+namespace ompl_scope
+{
+    /** \brief A candidate sensing pose and the frontier cells it sees. */
+    struct Viewpoint
+    {
+        /** \brief Position (m). */
+        Eigen::Vector3d position{0, 0, 0};
+        /** \brief Heading (rad): circular mean of the bearings to the cluster's cells. */
+        double yaw{0.0};
+        /** \brief Information gain: visible (downsampled) frontier cells of the cluster. */
+        int gain{0};
+    };
+
+    /** \brief A connected group of frontier cells (26-connected, split by PCA when wide). */
+    struct FrontierCluster
+    {
+        /** \brief Stable id: kept while the cluster's cells stay the same. */
+        int id{-1};
+        /** \brief Linear indices of the cells. */
+        std::vector<std::size_t> cells;
+        /** \brief Mean of the cell centres. */
+        Eigen::Vector3d mean{0, 0, 0};
+        /** \brief AABB of the cells. */
+        CellBox box;
+        /** \brief Cell centres downsampled on a coarse lattice (for gains and costs). */
+        std::vector<Eigen::Vector3d> samples;
+        /** \brief Id shared by the pieces a PCA split made of one connected component. */
+        int group{-1};
+        /** \brief Viewpoints sorted by decreasing gain; empty means dormant (never targeted). */
+        std::vector<Viewpoint> viewpoints;
+    };
+
+    /** \brief Frontier settings (FUEL's defaults adapted to this sensor; see README). */
+    struct FrontierConfig
+    {
+        /** \brief Smallest cluster kept (cells). */
+        int min_cluster_size{30};
+        /** \brief A cluster wider than this (xy distance of a sample from the mean, m) is split. */
+        double split_xy{2.0};
+        /** \brief Lattice of the cluster samples (m). */
+        double downsample{0.3};
+        /** \brief Viewpoint ring radii (m) from r_min to r_max in rings steps. */
+        double vp_r_min{1.0};
+        /** \brief Largest ring radius (m). */
+        double vp_r_max{2.5};
+        /** \brief Number of rings. */
+        int vp_rings{4};
+        /** \brief Angular step on a ring (deg). */
+        double vp_dphi_deg{15.0};
+        /** \brief Free margin a viewpoint keeps beyond the vehicle radius (m). */
+        double vp_margin{0.1};
+        /** \brief Fewest visible samples for a viewpoint to be kept. */
+        int min_visible{4};
+        /** \brief Maximum viewpoints kept per cluster. */
+        int max_viewpoints{15};
+    };
+
+    /** \brief Frontier cells are free cells inside the task box with an unknown 6-neighbour inside
+        the map. update() recomputes flags and clusters only inside the changed AABB (plus a margin);
+        clusters outside it, and clusters whose cells did not change, keep their id and viewpoints. */
+    class FrontierManager
+    {
+    public:
+        /** \brief Frontier of map; camera gives the frustum for gains; radius is the vehicle's. */
+        FrontierManager(const ExplorationMap &map, const DepthCamera &camera, double radius,
+                        const FrontierConfig &config = FrontierConfig());
+        /** \brief Forgets everything. */
+        void reset();
+        /** \brief Incremental update after map changes. */
+        void update(const MapUpdate &update);
+        /** \brief Live clusters. */
+        const std::vector<FrontierCluster> &clusters() const { return clusters_; }
+        /** \brief Cluster with this id, or nullptr. */
+        const FrontierCluster *find(int id) const;
+        /** \brief Ids removed by the last update. */
+        const std::vector<int> &removed() const { return removed_; }
+        /** \brief Ids added by the last update. */
+        const std::vector<int> &added() const { return added_; }
+        /** \brief True when cell index i is a frontier cell. */
+        bool isFrontier(std::size_t i) const { return flag_[i] != 0; }
+        /** \brief Number of frontier cells. */
+        std::size_t frontierCells() const { return nFrontier_; }
+        /** \brief Samples of cells visible from (p, yaw): in the frustum with free line of sight. */
+        int visibleCount(const Eigen::Vector3d &p, double yaw, const std::vector<Eigen::Vector3d> &samples) const;
+        /** \brief Yaw facing the circular mean bearing of samples from p. */
+        static double facingYaw(const Eigen::Vector3d &p, const std::vector<Eigen::Vector3d> &samples);
+        /** \brief Settings. */
+        const FrontierConfig &config() const { return config_; }
+        /** \brief Map the frontier is computed on. */
+        const ExplorationMap &map() const { return map_; }
+
+    private:
+        bool computeFlag(const Cell &c) const;
+        void buildCluster(std::vector<std::size_t> cells, std::vector<FrontierCluster> &out) const;
+        void finishCluster(FrontierCluster &c) const;
+        void computeViewpoints(FrontierCluster &c) const;
+
+        const ExplorationMap &map_;
+        const DepthCamera &camera_;
+        double radius_;
+        FrontierConfig config_;
+        std::vector<std::uint8_t> flag_;
+        std::vector<int> label_;  // cluster id per cell, -1 when unclustered
+        std::size_t nFrontier_{0};
+        std::vector<FrontierCluster> clusters_;
+        std::vector<int> removed_, added_;
+        std::unordered_map<int, int> groupOf_;  // cluster id -> group
+        int nextId_{0};
+        int nextGroup_{0};
+    };
+}  // namespace ompl_scope

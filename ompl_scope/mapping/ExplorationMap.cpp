@@ -1,0 +1,111 @@
+#include "ompl_scope/mapping/ExplorationMap.h"
+
+#include "ompl_scope/world/Raycast.h"
+
+#include <algorithm>
+
+namespace ompl_scope
+{
+    ExplorationMap::ExplorationMap(const GridGeometry &geom, const Box3 &task)
+      : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0)
+    {
+        // A cell counts for coverage when its centre lies in the task box.
+        const double h = geom.res * 0.5;
+        taskCells_.extend(geom.cellOf(task.min + Eigen::Vector3d::Constant(h)));
+        taskCells_.extend(geom.cellOf(task.max - Eigen::Vector3d::Constant(h)));
+        taskCells_ = taskCells_.clipped(geom);
+    }
+
+    void ExplorationMap::reset()
+    {
+        std::fill(cells_.begin(), cells_.end(), (std::uint8_t)Voxel::Unknown);
+        std::fill(stamp_.begin(), stamp_.end(), 0u);
+        frame_ = 0;
+        knownInTask_ = 0;
+        update_ = MapUpdate();
+        pending_ = MapUpdate();
+    }
+
+    void ExplorationMap::record(std::size_t i, Voxel before, Voxel after, const Cell &c)
+    {
+        cells_[i] = (std::uint8_t)after;
+        if (before == Voxel::Unknown && taskCells_.contains(c))
+            ++knownInTask_;
+        if (stamp_[i] != frame_ + 1)
+        {
+            stamp_[i] = frame_ + 1;
+            pending_.changed.push_back(i);
+            pending_.box.extend(c);
+        }
+    }
+
+    void ExplorationMap::set(const Cell &c, Voxel v)
+    {
+        if (!geom_.inside(c))
+            return;
+        const std::size_t i = geom_.index(c);
+        const Voxel before = (Voxel)cells_[i];
+        if (before != v)
+            record(i, before, v, c);
+    }
+
+    const MapUpdate &ExplorationMap::integrate(const DepthFrame &frame)
+    {
+        for (std::size_t r = 0; r < frame.ends.size(); ++r)
+        {
+            const Eigen::Vector3d end = frame.ends[r].cast<double>();
+            const Cell endCell = geom_.cellOf(end);
+            const bool hit = frame.hit[r] != 0;
+            traverseCells(geom_, frame.origin, end, [&](const Cell &c) {
+                if (!geom_.inside(c))
+                    return false;
+                const std::size_t i = geom_.index(c);
+                const Voxel before = (Voxel)cells_[i];
+                if (hit && c == endCell)
+                {
+                    if (before != Voxel::Occupied)
+                        record(i, before, Voxel::Occupied, c);
+                    return false;
+                }
+                if (before == Voxel::Unknown)
+                    record(i, before, Voxel::Free, c);
+                return true;
+            });
+        }
+        return commit();
+    }
+
+    const MapUpdate &ExplorationMap::commit()
+    {
+        update_ = std::move(pending_);
+        pending_ = MapUpdate();
+        ++frame_;
+        return update_;
+    }
+
+    bool ExplorationMap::segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+    {
+        return traverseCells(geom_, a, b, [&](const Cell &c) { return state(c) == Voxel::Free; });
+    }
+
+    bool ExplorationMap::sphereFree(const Eigen::Vector3d &p, double r) const
+    {
+        const Cell lo = geom_.cellOf(p - Eigen::Vector3d::Constant(r));
+        const Cell hi = geom_.cellOf(p + Eigen::Vector3d::Constant(r));
+        const double r2 = r * r;
+        for (int z = lo.z(); z <= hi.z(); ++z)
+            for (int y = lo.y(); y <= hi.y(); ++y)
+                for (int x = lo.x(); x <= hi.x(); ++x)
+                {
+                    const Cell c(x, y, z);
+                    // Squared distance from p to the cell's box: only cells the sphere overlaps count.
+                    const Eigen::Vector3d cmin = geom_.origin + geom_.res * c.cast<double>();
+                    const Eigen::Vector3d q = p.cwiseMax(cmin).cwiseMin(cmin + Eigen::Vector3d::Constant(geom_.res));
+                    if ((q - p).squaredNorm() >= r2)
+                        continue;
+                    if (state(c) != Voxel::Free)
+                        return false;
+                }
+        return true;
+    }
+}  // namespace ompl_scope

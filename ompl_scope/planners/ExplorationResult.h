@@ -1,0 +1,81 @@
+/* ompl_scope: metrics of one exploration run (what summary.json and the benchmark log report). */
+#pragma once
+
+#include <Eigen/Core>
+#include <map>
+#include <string>
+#include <vector>
+
+namespace ompl_scope
+{
+    /** \brief One flown sample (t, position, yaw, velocity). */
+    struct FlownSample
+    {
+        /** \brief Simulated time (s). */
+        double t;
+        /** \brief Position (m). */
+        Eigen::Vector3d p;
+        /** \brief Yaw (rad). */
+        double yaw;
+        /** \brief Velocity (m/s). */
+        Eigen::Vector3d v;
+    };
+
+    /** \brief Summary statistics of a series. */
+    struct SeriesStats
+    {
+        /** \brief Number of values. */
+        std::size_t n{0};
+        /** \brief Mean. */
+        double mean{0};
+        /** \brief Standard deviation (population). */
+        double std{0};
+        /** \brief Median. */
+        double p50{0};
+        /** \brief 95th percentile. */
+        double p95{0};
+        /** \brief Maximum. */
+        double max{0};
+        /** \brief Statistics of values (empty: all zero). */
+        static SeriesStats of(std::vector<double> values);
+    };
+
+    /** \brief Everything one run measured. */
+    struct ExplorationResult
+    {
+        /** \brief True when the run ended because no reachable frontier was left. */
+        bool completed{false};
+        /** \brief Why the run ended: no_reachable_frontier, time_limit, ptc, no_progress, stuck. */
+        std::string terminated_by;
+        /** \brief Simulated exploration time (s). */
+        double exploration_time_s{0};
+        /** \brief Flown path length (m). */
+        double path_length_m{0};
+        /** \brief Coverage at the end (m^3). */
+        double coverage_m3{0};
+        /** \brief Task box volume (m^3). */
+        double task_box_volume_m3{0};
+        /** \brief Planning iterations run. */
+        std::size_t iterations{0};
+        /** \brief Planning time per iteration (ms, the planner's stages + trajectory). */
+        std::vector<double> planning_ms;
+        /** \brief Whole cycle per iteration (ms, mapping and frontier detection included). */
+        std::vector<double> total_ms;
+        /** \brief Sum over iterations of each stage (ms), and the count of iterations it ran in. */
+        std::map<std::string, std::pair<double, std::size_t>> stage_ms;
+        /** \brief Ground-truth collision episodes of the flown path. */
+        std::size_t collisions{0};
+        /** \brief Wall time of the run (s). */
+        double wall_time_s{0};
+        /** \brief Peak resident memory of the process (MB). */
+        double peak_rss_mb{0};
+        /** \brief Goals the trajectory stage could not reach (blacklisted). */
+        std::size_t failed_goals{0};
+        /** \brief Flown trajectory at the frame rate. */
+        std::vector<FlownSample> trajectory;
+        /** \brief (t, coverage m^3) at every frame. */
+        std::vector<std::pair<double, double>> coverage;
+        /** \brief Mean flight speed (m/s). */
+        double meanSpeed() const { return exploration_time_s > 0 ? path_length_m / exploration_time_s : 0.0; }
+    };
+}  // namespace ompl_scope

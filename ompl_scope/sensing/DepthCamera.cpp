@@ -1,0 +1,124 @@
+#include "ompl_scope/sensing/DepthCamera.h"
+
+#include "ompl_scope/world/Raycast.h"
+
+#include <cmath>
+
+namespace ompl_scope
+{
+    namespace
+    {
+        // Portable uniform and normal draws (std distributions differ between libraries).
+        double uniform01(std::mt19937 &g) { return (g() >> 5) * (1.0 / 134217728.0); }
+        double gaussian(std::mt19937 &g)
+        {
+            const double u1 = std::max(uniform01(g), 1e-12), u2 = uniform01(g);
+            return std::sqrt(-2.0 * std::log(u1)) * std::cos(2.0 * M_PI * u2);
+        }
+    }  // namespace
+
+    DepthCamera::DepthCamera(const SensorConfig &config, std::uint32_t seed) : config_(config), rng_(seed)
+    {
+        tanH_ = std::tan(0.5 * config.hfov_deg * M_PI / 180.0);
+        tanV_ = std::tan(0.5 * config.vfov_deg * M_PI / 180.0);
+        dirs_.reserve((std::size_t)config.width * config.height);
+        for (int r = 0; r < config.height; ++r)
+            for (int c = 0; c < config.width; ++c)
+            {
+                // Pixel centres on the image plane at unit focal length.
+                const double u = config.width > 1 ? (2.0 * (c + 0.5) / config.width - 1.0) * tanH_ : 0.0;
+                const double v = config.height > 1 ? (2.0 * (r + 0.5) / config.height - 1.0) * tanV_ : 0.0;
+                dirs_.push_back(Eigen::Vector3d(1.0, -u, v).normalized());
+            }
+    }
+
+    bool DepthCamera::inFrustum(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &q) const
+    {
+        const Eigen::Vector3d d = q - p;
+        if (d.squaredNorm() > config_.range * config_.range)
+            return false;
+        const double cy = std::cos(yaw), sy = std::sin(yaw);
+        const double fwd = cy * d.x() + sy * d.y();
+        if (fwd <= 1e-6)
+            return false;
+        const double left = -sy * d.x() + cy * d.y();
+        return std::abs(left) <= tanH_ * fwd && std::abs(d.z()) <= tanV_ * fwd;
+    }
+
+    DepthFrame DepthCamera::capture(const TruthGrid &truth, const Eigen::Vector3d &pIn, double yaw)
+    {
+        const GridGeometry &g = truth.geometry();
+        DepthFrame f;
+        Eigen::Vector3d p = pIn;
+        if (config_.pose_jitter > 0)
+            p += config_.pose_jitter * Eigen::Vector3d(gaussian(rng_), gaussian(rng_), gaussian(rng_));
+        f.origin = p;
+        f.ends.reserve(dirs_.size());
+        f.hit.reserve(dirs_.size());
+        const double cy = std::cos(yaw), sy = std::sin(yaw);
+        const bool noisy = config_.noise_sigma > 0 || config_.noise_sigma_per_m > 0;
+        for (const Eigen::Vector3d &dc : dirs_)
+        {
+            if (config_.dropout > 0 && uniform01(rng_) < config_.dropout)
+                continue;
+            const Eigen::Vector3d d(cy * dc.x() - sy * dc.y(), sy * dc.x() + cy * dc.y(), dc.z());
+            const Eigen::Vector3d far = p + config_.range * d;
+            Cell hitCell;
+            bool hit = false;
+            traverseCells(g, p, far, [&](const Cell &c) {
+                if (!g.inside(c))
+                    return false;  // leaving the map: treat like max range
+                if (truth.occupied(c))
+                {
+                    hit = true;
+                    hitCell = c;
+                    return false;
+                }
+                return true;
+            });
+            Eigen::Vector3d end = far;
+            if (hit)
+            {
+                // Entry point of the ray into the hit cell, nudged inside it so that the map's own
+                // DDA from the same origin ends in the same cell.
+                const Eigen::Vector3d lo = g.origin + g.res * hitCell.cast<double>();
+                double tEnter = 0.0;
+                for (int i = 0; i < 3; ++i)
+                {
+                    if (std::abs(d[i]) < 1e-12)
+                        continue;
+                    const double t0 = (lo[i] - p[i]) / d[i], t1 = (lo[i] + g.res - p[i]) / d[i];
+                    tEnter = std::max(tEnter, std::min(t0, t1));
+                }
+                double depth = tEnter;
+                if (noisy)
+                    depth += (config_.noise_sigma + config_.noise_sigma_per_m * depth) * gaussian(rng_);
+                depth = std::max(0.0, depth);
+                // Noise-free rays land in the hit cell; noisy ones wherever the noise puts them.
+                end = p + d * (noisy ? depth : tEnter + 1e-3 * g.res);
+                if (noisy && depth > config_.range)
+                {
+                    end = far;
+                    hit = false;
+                }
+            }
+            else if (!g.bounds().contains(far))
+            {
+                // Clip to the map so the map's DDA stops at its edge.
+                double tMax = config_.range;
+                const Box3 b = g.bounds();
+                for (int i = 0; i < 3; ++i)
+                {
+                    if (d[i] > 1e-12)
+                        tMax = std::min(tMax, (b.max[i] - p[i]) / d[i] - 1e-6);
+                    else if (d[i] < -1e-12)
+                        tMax = std::min(tMax, (b.min[i] - p[i]) / d[i] - 1e-6);
+                }
+                end = p + d * std::max(0.0, tMax);
+            }
+            f.ends.push_back(end.cast<float>());
+            f.hit.push_back(hit ? 1 : 0);
+        }
+        return f;
+    }
+}  // namespace ompl_scope
