@@ -95,6 +95,8 @@ namespace ompl_scope
         VehicleState state;
         /** \brief The planner records its stages here. */
         StageTimer &timer;
+        /** \brief Time left on the current trajectory at state.time (s); 0 when hovering. */
+        double remaining_s{0.0};
     };
 
     /** \brief Answer of one planning iteration. */

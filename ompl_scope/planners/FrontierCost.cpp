@@ -1,0 +1,50 @@
+#include "ompl_scope/planners/FrontierCost.h"
+
+#include "ompl_scope/trajectory/Trajectory.h"
+#include "ompl_scope/trajectory/Validity.h"
+
+#include <cmath>
+
+namespace ompl_scope
+{
+    FrontierCost::FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, double budget)
+      : checker_(checker)
+      , limits_(limits)
+      , search_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
+                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+                    return sampledSegmentValid([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
+                                               a, b, 0.5 * checker.resolution());
+                })
+    {
+        search_.params().step = 0.3;
+        search_.params().time_budget = budget;
+    }
+
+    std::optional<double> FrontierCost::pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)
+    {
+        auto free = [this](const Eigen::Vector3d &p) { return checker_.isFreeInGrid(p); };
+        if (sampledSegmentValid(free, a, b, 0.5 * checker_.resolution()))
+        {
+            if (path)
+                *path = {a, b};
+            return (b - a).norm();
+        }
+        auto found = search_.search(a, b);
+        if (!found)
+            return std::nullopt;
+        if (path)
+            *path = *found;
+        return ompl_scope::pathLength(*found);
+    }
+
+    double FrontierCost::cost(double L, const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
+                              const Eigen::Vector3d &p1, double yaw1, double wDir) const
+    {
+        double t = L / limits_.v_max;
+        const Eigen::Vector3d d = p1 - p0;
+        if (v0.norm() > 1e-3 && d.norm() > 1e-6)
+            t += wDir * std::acos(std::clamp(v0.normalized().dot(d.normalized()), -1.0, 1.0));
+        const double tYaw = std::abs(wrapAngle(yaw1 - yaw0)) / limits_.yaw_rate_max;
+        return std::max(t, tYaw);
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,36 @@
+/* ompl_scope: the classic frontier baseline (Yamauchi 1997), UAV version. */
+#pragma once
+
+#include "ompl_scope/planners/ExplorationPlanner.h"
+
+namespace ompl_scope
+{
+    /** \brief Goes to the reachable frontier viewpoint of least cost (FUEL's edge cost
+        max(L / v + w_dir * angle(v0, first leg), |dyaw| / yaw_rate), with L the A* length on the
+        known map), without any tour (baselines.md section 5). Keeps its goal while the target
+        cluster survives; replans when it is reached, gone or unreachable. */
+    class NearestFrontierPlanner : public ExplorationPlanner
+    {
+    public:
+        /** \brief Planner on si. */
+        explicit NearestFrontierPlanner(const ompl::base::SpaceInformationPtr &si);
+        /** \brief One iteration. */
+        PlanResult plan(const PlanningContext &ctx) override;
+        /** \brief Forgets the current target. */
+        void resetExploration() override { target_ = -1; }
+
+        /** \brief Weight of the heading change in the cost (s/rad). */
+        void setDirectionWeight(double w) { wDir_ = w; }
+        /** \brief Weight of the heading change in the cost (s/rad). */
+        double getDirectionWeight() const { return wDir_; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
+        void setMinGoalDistance(double d) { minDist_ = d; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
+        double getMinGoalDistance() const { return minDist_; }
+
+    private:
+        double wDir_{1.5};
+        double minDist_{0.75};
+        int target_{-1};
+    };
+}  // namespace ompl_scope

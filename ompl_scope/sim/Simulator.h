@@ -1,0 +1,90 @@
+/* ompl_scope: the closed loop (sense, map, plan, fly), its clock, termination and metrics. */
+#pragma once
+
+#include "ompl_scope/collision/MapValidityChecker.h"
+#include "ompl_scope/frontier/Blacklist.h"
+#include "ompl_scope/frontier/Frontier.h"
+#include "ompl_scope/mapping/Esdf.h"
+#include "ompl_scope/mapping/OctomapMirror.h"
+#include "ompl_scope/planners/ExplorationPlanner.h"
+#include "ompl_scope/sensing/DepthCamera.h"
+#include "ompl_scope/trajectory/Trajectory.h"
+#include "ompl_scope/world/Problem.h"
+
+#include <functional>
+#include <memory>
+
+namespace ompl_scope
+{
+    /** \brief Settings of the simulation protocol, the same for every planner. */
+    struct SimOptions
+    {
+        /** \brief Charge a fixed planning time instead of the measured wall time (runs repeat exactly). */
+        bool deterministic{false};
+        /** \brief Planning time charged per iteration in deterministic mode (s). */
+        double deterministic_charge_s{0.02};
+        /** \brief Simulated-time limit (s); <= 0 takes the problem's. */
+        double time_limit_s{0.0};
+        /** \brief Seed of the sensor noise and of OMPL's simplifier. */
+        std::uint32_t seed{1};
+        /** \brief Radius around the start taken as observed at t = 0 (the vehicle sits in it). */
+        double start_clear_radius{0.5};
+        /** \brief End the run when coverage grows less than 0.1 m^3 for this long (s). */
+        double no_progress_timeout_s{60.0};
+        /** \brief End the run after this many consecutive failed goals. */
+        int max_consecutive_failures{40};
+        /** \brief Shared frontier settings. */
+        FrontierConfig frontier;
+        /** \brief Called about once per simulated second with (time, coverage m^3); may be empty. */
+        std::function<void(double, double)> progress;
+    };
+
+    /** \brief Owns the simulated world and the perception core, and runs planners in it. The map,
+        mirror and checker persist across runs (they are reset), so a SpaceInformation built on
+        checker() stays valid for every run of a benchmark. */
+    class Simulator : public ExplorationLoop
+    {
+    public:
+        /** \brief Simulator of problem in scene. */
+        Simulator(const Problem &problem, std::shared_ptr<const Scene> scene, const SimOptions &options = SimOptions());
+        ~Simulator() override;
+
+        /** \brief Installs the validity checker and motion validator on si. */
+        void attach(const ompl::base::SpaceInformationPtr &si);
+        /** \brief One exploration run. */
+        ExplorationResult run(ExplorationPlanner &planner, const ompl::base::PlannerTerminationCondition &ptc) override;
+
+        /** \brief The exploration map (after a run: the final map). */
+        const ExplorationMap &map() const { return *map_; }
+        /** \brief OctoMap mirror (writeBinary gives map.bt). */
+        const OctomapMirror &mirror() const { return *mirror_; }
+        /** \brief Validity checker (after attach()). */
+        const std::shared_ptr<MapValidityChecker> &checker() const { return checker_; }
+        /** \brief The problem. */
+        const Problem &problem() const { return problem_; }
+        /** \brief The scene. */
+        const Scene &scene() const { return *scene_; }
+        /** \brief Options. */
+        SimOptions &options() { return options_; }
+        /** \brief True once the last run completed (read by ExplorationGoal). */
+        bool completed() const { return completed_; }
+
+    private:
+        struct RunState;
+        void initialObservation();
+        std::size_t auditSegment(const Eigen::Vector3d &a, const Eigen::Vector3d &b, bool &inCollision) const;
+
+        Problem problem_;
+        std::shared_ptr<const Scene> scene_;
+        SimOptions options_;
+        std::unique_ptr<ExplorationMap> map_;
+        std::unique_ptr<OctomapMirror> mirror_;
+        std::unique_ptr<DepthCamera> camera_;
+        std::unique_ptr<FrontierManager> frontier_;
+        std::unique_ptr<Esdf> esdf_;
+        Blacklist blacklist_;
+        ompl::base::SpaceInformationPtr si_;
+        std::shared_ptr<MapValidityChecker> checker_;
+        bool completed_{false};
+    };
+}  // namespace ompl_scope
