@@ -109,4 +109,12 @@ namespace ompl_scope
         (unknown keys are InputErrors). */
     TriangleMesh generateScene(const std::string &generator, std::uint32_t seed, const Box3 &bounds,
                                const std::map<std::string, double> &params);
+
+    /** \brief Every parameter a generator accepts, with its default. Throws
+        InputError("<api>", "generator", ...) for an unknown generator name. */
+    std::map<std::string, double> generatorDefaults(const std::string &generator);
+
+    /** \brief Box the generated scene will occupy (floor slab to roof) for these params; checks
+        the keys and their ranges (InputError("<api>", key, ...)) without building the mesh. */
+    Box3 generatorExtent(const std::string &generator, const std::map<std::string, double> &params);
 }  // namespace ompl_scope
