@@ -3,6 +3,7 @@
 #include "ompl_scope/world/Problem.h"
 
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <algorithm>
 #include <cstdlib>
@@ -264,4 +265,27 @@ TEST(Problem, BadInputIsAnInputErrorNamingFileAndKey)
 TEST(Problem, MissingProblemFileIsAnInputError)
 {
     EXPECT_THROW(loadProblem("/nonexistent/problem.yaml"), InputError);
+}
+
+TEST(Problem, OctomapScenesLoadTheirOccupiedLeaves)
+{
+    // A 4 x 4 m floor of 0.2 m leaves (coarser than the 0.1 m map, so each leaf covers 8 cells).
+    octomap::OcTree tree(0.2);
+    for (double x = -1.9; x < 2.0; x += 0.2)
+        for (double y = -1.9; y < 2.0; y += 0.2)
+            tree.updateNode(octomap::point3d((float)x, (float)y, -0.1f), true);
+    std::string bt = (tempDir() / "floor.bt").string();
+    ASSERT_TRUE(tree.writeBinary(bt));
+    std::string text = "scene: {file: floor.bt}\n"
+                       "map_bounds: {min: [-3, -3, -1], max: [3, 3, 3]}\n"
+                       "task_box: {min: [-2, -2, 0], max: [2, 2, 2]}\n";
+    Problem p = loadProblem(writeFile("floor.yaml", text + "start: {position: [0, 0, 1]}\nresolution: 0.1\n"), tempDir().string());
+    Scene s = buildScene(p);
+    EXPECT_TRUE(s.mesh.triangles.empty());
+    EXPECT_EQ(s.truth->countOccupied(), 40u * 40u * 2u);
+    EXPECT_TRUE(s.truth->occupiedAt({1.95, -1.95, -0.05}));
+    EXPECT_FALSE(s.truth->occupiedAt({0, 0, 0.05}));
+    Problem low = loadProblem(writeFile("floor_low.yaml", text + "start: {position: [0, 0, 0.1]}\nresolution: 0.1\n"),
+                              tempDir().string());
+    EXPECT_THROW(buildScene(low), InputError);
 }
