@@ -1,0 +1,165 @@
+/* Lattice A*, shortcut (greedy + OMPL PathSimplifier) and the TrajectoryPlanner end to end. */
+#include "ompl_scope/collision/StateSpace.h"
+#include "ompl_scope/trajectory/TrajectoryPlanner.h"
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+using namespace ompl_scope;
+
+namespace
+{
+    struct Box
+    {
+        Eigen::Vector3d lo, hi;
+        double dist(const Eigen::Vector3d &p) const { return (p.cwiseMax(lo).cwiseMin(hi) - p).norm(); }
+    };
+    // Boxes inflated by the vehicle radius inside bounds; segments checked every 0.05 m.
+    struct BoxWorld
+    {
+        Box3 bounds;
+        std::vector<Box> boxes;
+        double radius{0.2};
+        bool point(const Eigen::Vector3d &p) const
+        {
+            if (!bounds.contains(p))
+                return false;
+            for (const Box &b : boxes)
+                if (b.dist(p) <= radius)
+                    return false;
+            return true;
+        }
+        PointValidFn pointFn() const { return [this](const Eigen::Vector3d &p) { return point(p); }; }
+        SegmentValidFn segmentFn() const
+        {
+            return [this](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+                return sampledSegmentValid(pointFn(), a, b, 0.05);
+            };
+        }
+        ompl::base::SpaceInformationPtr si() const
+        {
+            return makeFunctionSpaceInformation(makeExplorationStateSpace(bounds), pointFn(), segmentFn());
+        }
+    };
+
+    // 20 x 10 x 3 room with a wall at x = 10 leaving a 1.5 m gap at y in [8.5, 10].
+    BoxWorld wallWorld()
+    {
+        BoxWorld w;
+        w.bounds.min = {0, 0, 0}, w.bounds.max = {20, 10, 3};
+        w.boxes = {{{9.8, -1, -1}, {10.2, 8.5, 4}}};
+        return w;
+    }
+}  // namespace
+
+TEST(PathSearch, FindsPathAroundWall)
+{
+    BoxWorld w = wallWorld();
+    PathSearchParams p;
+    p.time_budget = 2.0;  // generous: the machine may be loaded; the expansion count is the point
+    PathSearch search(w.pointFn(), w.segmentFn(), p);
+    const Eigen::Vector3d s(2, 2, 1.5), g(18, 2, 1.5);
+    auto path = search.search(s, g);
+    ASSERT_TRUE(path);
+    EXPECT_EQ(path->front(), s);
+    EXPECT_EQ(path->back(), g);
+    EXPECT_TRUE(pathValid(*path, w.segmentFn()));
+    EXPECT_GT(pathLength(*path), 2 * std::hypot(8.0, 6.6) - 0.5);  // must go via the gap
+    std::printf("A*: %zu expansions, %.2f ms, length %.2f\n", search.stats().expansions, search.stats().ms,
+                pathLength(*path));
+}
+
+TEST(PathSearch, FailsWithinBudgetWhenGoalEnclosed)
+{
+    BoxWorld w = wallWorld();
+    w.boxes.clear();
+    const Eigen::Vector3d g(15, 5, 1.5);
+    for (int a = 0; a < 3; ++a)  // closed cage around the goal
+    {
+        Eigen::Vector3d lo = g - Eigen::Vector3d::Constant(1.2), hi = g + Eigen::Vector3d::Constant(1.2);
+        Eigen::Vector3d lo2 = lo, hi2 = hi;
+        hi2[a] = lo[a] + 0.1, lo2[a] = hi[a] - 0.1;
+        w.boxes.push_back({lo, hi2});
+        w.boxes.push_back({lo2, hi});
+    }
+    w.bounds.max.z() = 3.0;
+    PathSearchParams p;
+    p.time_budget = 0.05;
+    PathSearch search(w.pointFn(), w.segmentFn(), p);
+    const auto t0 = std::chrono::steady_clock::now();
+    EXPECT_FALSE(search.search({2, 2, 1.5}, g));
+    const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
+    EXPECT_LT(ms, 50.0 + 20.0);
+    std::printf("enclosed: %zu expansions, %.1f ms, budget hit %d\n", search.stats().expansions, ms,
+                (int)search.stats().budget_exhausted);
+}
+
+TEST(Shortcut, NeverInvalidAndDeterministic)
+{
+    BoxWorld w = wallWorld();
+    w.boxes.push_back({{4, 3, -1}, {5, 7, 4}});
+    w.boxes.push_back({{14, 1, -1}, {15, 6, 4}});
+    auto si = w.si();
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> X(0.5, 19.5), Y(0.5, 9.5), Z(0.5, 2.5);
+    PathSearchParams p;
+    p.time_budget = 2.0;
+    PathSearch search(w.pointFn(), w.segmentFn(), p);
+    int tested = 0;
+    for (int i = 0; i < 30; ++i)
+    {
+        const Eigen::Vector3d s(X(rng), Y(rng), Z(rng)), g(X(rng), Y(rng), Z(rng));
+        if (!w.point(s) || !w.point(g))
+            continue;
+        auto path = search.search(s, g);
+        ASSERT_TRUE(path);
+        const Waypoints a = shortcut(*path, si, w.segmentFn()), b = shortcut(*path, si, w.segmentFn());
+        ASSERT_TRUE(pathValid(a, w.segmentFn()));
+        ASSERT_EQ(a.size(), b.size());
+        for (std::size_t k = 0; k < a.size(); ++k)
+            ASSERT_EQ(a[k], b[k]);  // same input -> same output, bit for bit
+        EXPECT_LE(pathLength(a), pathLength(*path) + 1e-9);
+        EXPECT_EQ(a.front(), s);
+        EXPECT_EQ(a.back(), g);
+        const Waypoints gr = greedyShortcut(*path, w.segmentFn());
+        EXPECT_TRUE(pathValid(gr, w.segmentFn()));
+        ++tested;
+    }
+    EXPECT_GT(tested, 15);
+}
+
+TEST(TrajectoryPlanner, PlansAroundWallWithMovingStart)
+{
+    BoxWorld w = wallWorld();
+    TrajectoryPlannerParams params;
+    params.search.time_budget = 2.0;
+    TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
+    TrajectoryRequest req;
+    req.start_p = {3, 2, 1.5}, req.start_v = {-1.5, 1.0, 0.3};
+    req.goal_p = {17, 3, 1.5}, req.goal_yaw = 2.0;
+    const TrajectoryResult r = planner.plan(req);
+    ASSERT_EQ(r.status, PlanStatus::ok) << toString(r.status);
+    const auto &s = r.trajectory.samples();
+    EXPECT_LE((s.front().v - req.start_v).norm(), 1e-12);
+    EXPECT_LE((s.back().p - req.goal_p).norm(), 1e-9);
+    for (std::size_t k = 1; k < s.size(); ++k)
+        ASSERT_TRUE(w.segmentFn()(s[k - 1].p, s[k].p)) << k;
+    std::printf("planner: %zu waypoints, L=%.2f, T=%.2f s (estimate %.2f), search %.2f ms, shortcut %.2f ms, "
+                "timing %.2f ms, start mode %d, stops %d\n",
+                r.waypoints.size(), r.path_length, r.trajectory.duration(),
+                estimateTime(r.waypoints, req.start_v, req.limits), r.search_ms, r.shortcut_ms,
+                r.parameterize_ms, (int)r.time_stats.start, r.time_stats.corner_stops);
+
+    // A valid hint is used; a goal in the wall is refused; an enclosed start escapes.
+    req.hint = Waypoints{{3, 2, 1.5}, {9, 9.2, 1.5}, {11, 9.2, 1.5}, {17, 3, 1.5}};
+    EXPECT_TRUE(planner.plan(req).used_hint);
+    req.hint.reset();
+    req.goal_p = {10, 2, 1.5};
+    EXPECT_EQ(planner.plan(req).status, PlanStatus::goal_invalid);
+    req.goal_p = {17, 3, 1.5};
+    req.start_p = {9.65, 4, 1.5}, req.start_v = Eigen::Vector3d::Zero();  // 0.05 m inside the inflation
+    const TrajectoryResult esc = planner.plan(req);
+    EXPECT_TRUE(esc.start_relaxed);
+    EXPECT_EQ(esc.status, PlanStatus::ok) << toString(esc.status);
+}
