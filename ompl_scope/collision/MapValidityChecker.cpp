@@ -68,6 +68,27 @@ namespace ompl_scope
         return res.isCollision();
     }
 
+    bool MapValidityChecker::segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+    {
+        const GridGeometry &g = map_.geometry();
+        const Cell ca = g.cellOf(a), cb = g.cellOf(b);
+        const bool centres = (g.center(ca) - a).squaredNorm() < 1e-12 && (g.center(cb) - b).squaredNorm() < 1e-12;
+        int n;
+        if (centres)
+            n = std::max(1, (cb - ca).cwiseAbs().maxCoeff());
+        else
+            n = std::max(1, (int)std::ceil((b - a).norm() / (0.5 * g.res)));
+        for (int i = 0; i <= n; ++i)
+        {
+            Eigen::Vector3d p = a + (b - a) * ((double)i / n);
+            if (centres)
+                p = g.center(g.cellOf(p));  // exact centre despite rounding
+            if (!map_.sphereFree(p, radius_))
+                return false;
+        }
+        return true;
+    }
+
     bool MapValidityChecker::segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
         const double step = 0.5 * map_.geometry().res;

@@ -30,6 +30,15 @@ namespace ompl_scope
         bool isValid(const Eigen::Vector3d &p) const;
         /** \brief True when the dense map alone says the sphere at p is free (no FCL query). */
         bool isFreeInGrid(const Eigen::Vector3d &p) const { return map_.sphereFree(p, radius_); }
+        /** \brief Dense-grid test of the segment a-b: when both ends are cell centres (search
+            lattices anchored at a centre) the points checked are cell centres too, each O(1) with
+            the map's clearance counts; otherwise every half voxel. */
+        bool segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
+        /** \brief Centre of the cell holding p. */
+        Eigen::Vector3d snapToCell(const Eigen::Vector3d &p) const
+        {
+            return map_.geometry().center(map_.geometry().cellOf(p));
+        }
         /** \brief True when the straight segment a-b is valid, checked every half voxel. */
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Map resolution (m). */

@@ -14,23 +14,34 @@ namespace ompl_scope
     public:
         /** \brief Entries match within radius (m). */
         explicit Blacklist(double radius = 0.3) : radius_(radius) {}
-        /** \brief Adds a position. */
-        void add(const Eigen::Vector3d &p) { points_.push_back(p); }
+        /** \brief Adds a position (matched within the default radius). */
+        void add(const Eigen::Vector3d &p) { add(p, radius_); }
+        /** \brief Adds a position matched within radius r. */
+        void add(const Eigen::Vector3d &p, double r)
+        {
+            points_.push_back(p);
+            radii_.push_back(r);
+        }
         /** \brief True when p is within the radius of an entry. */
         bool contains(const Eigen::Vector3d &p) const
         {
-            for (const auto &q : points_)
-                if ((q - p).squaredNorm() < radius_ * radius_)
+            for (std::size_t i = 0; i < points_.size(); ++i)
+                if ((points_[i] - p).squaredNorm() < radii_[i] * radii_[i])
                     return true;
             return false;
         }
         /** \brief Number of entries. */
         std::size_t size() const { return points_.size(); }
         /** \brief Removes all entries. */
-        void clear() { points_.clear(); }
+        void clear()
+        {
+            points_.clear();
+            radii_.clear();
+        }
 
     private:
         double radius_;
         std::vector<Eigen::Vector3d> points_;
+        std::vector<double> radii_;
     };
 }  // namespace ompl_scope

@@ -29,6 +29,7 @@ namespace ompl_scope
         removed_.clear();
         added_.clear();
         groupOf_.clear();
+        updates_ = 0;
         nextId_ = 0;
         nextGroup_ = 0;
     }
@@ -55,8 +56,27 @@ namespace ompl_scope
         return false;
     }
 
+    int FrontierManager::markVisited(const Eigen::Vector3d &p, std::size_t minAge)
+    {
+        int n = 0;
+        for (auto &c : clusters_)
+        {
+            if (c.viewpoints.empty() || c.born + minAge > updates_)
+                continue;
+            for (const auto &v : c.viewpoints)
+                if ((v.position - p).squaredNorm() < 0.25)
+                {
+                    c.viewpoints.clear();
+                    ++n;
+                    break;
+                }
+        }
+        return n;
+    }
+
     void FrontierManager::update(const MapUpdate &upd)
     {
+        ++updates_;
         removed_.clear();
         added_.clear();
         const GridGeometry &g = map_.geometry();
@@ -185,10 +205,12 @@ namespace ompl_scope
                     reused[k] = found = true;
                     c.id = old[k].id;
                     c.viewpoints = std::move(old[k].viewpoints);
+                    c.born = old[k].born;
                 }
             if (!found)
             {
                 c.id = nextId_++;
+                c.born = updates_;
                 computeViewpoints(c);
                 added_.push_back(c.id);
             }
@@ -292,7 +314,7 @@ namespace ompl_scope
         const Box3 mb = g.bounds();
         const Box3 &task = map_.taskBox();
         const double clear = radius_ + config_.vp_margin;
-        const int minVis = std::max(1, std::min(config_.min_visible, (int)c.samples.size() / 2));
+        const int minVis = std::max(3, std::min(config_.min_visible, (int)c.samples.size() / 2));
         // Heights: the cluster's own, and mid task height when far from it (floor/ceiling frontiers).
         std::vector<double> heights{c.mean.z()};
         const double mid = 0.5 * (task.min.z() + task.max.z());

@@ -33,6 +33,8 @@ namespace ompl_scope
         CellBox box;
         /** \brief Cell centres downsampled on a coarse lattice (for gains and costs). */
         std::vector<Eigen::Vector3d> samples;
+        /** \brief Update count at which the cluster's cells took their current form. */
+        std::size_t born{0};
         /** \brief Id shared by the pieces a PCA split made of one connected component. */
         int group{-1};
         /** \brief Viewpoints sorted by decreasing gain; empty means dormant (never targeted). */
@@ -43,7 +45,7 @@ namespace ompl_scope
     struct FrontierConfig
     {
         /** \brief Smallest cluster kept (cells). */
-        int min_cluster_size{30};
+        int min_cluster_size{50};
         /** \brief A cluster wider than this (xy distance of a sample from the mean, m) is split. */
         double split_xy{2.0};
         /** \brief Lattice of the cluster samples (m). */
@@ -59,7 +61,7 @@ namespace ompl_scope
         /** \brief Free margin a viewpoint keeps beyond the vehicle radius (m). */
         double vp_margin{0.1};
         /** \brief Fewest visible samples for a viewpoint to be kept. */
-        int min_visible{4};
+        int min_visible{6};
         /** \brief Maximum viewpoints kept per cluster. */
         int max_viewpoints{15};
     };
@@ -93,6 +95,12 @@ namespace ompl_scope
         int visibleCount(const Eigen::Vector3d &p, double yaw, const std::vector<Eigen::Vector3d> &samples) const;
         /** \brief Yaw facing the circular mean bearing of samples from p. */
         static double facingYaw(const Eigen::Vector3d &p, const std::vector<Eigen::Vector3d> &samples);
+        /** \brief The vehicle reached p and sensed there: clusters that have not changed for at
+            least minAge updates and own a viewpoint within 0.5 m of p could not be cleared from
+            it, so they become dormant (until their cells change). Returns how many. */
+        int markVisited(const Eigen::Vector3d &p, std::size_t minAge = 10);
+        /** \brief Updates applied since reset(). */
+        std::size_t updates() const { return updates_; }
         /** \brief Settings. */
         const FrontierConfig &config() const { return config_; }
         /** \brief Map the frontier is computed on. */
@@ -116,5 +124,6 @@ namespace ompl_scope
         std::unordered_map<int, int> groupOf_;  // cluster id -> group
         int nextId_{0};
         int nextGroup_{0};
+        std::size_t updates_{0};
     };
 }  // namespace ompl_scope

@@ -24,11 +24,52 @@ namespace ompl_scope
         knownInTask_ = 0;
         update_ = MapUpdate();
         pending_ = MapUpdate();
+        if (clearR_ > 0)
+            std::fill(clear_.begin(), clear_.end(), (std::uint16_t)stencil_.size());
+    }
+
+    void ExplorationMap::trackClearance(double r)
+    {
+        clearR_ = r;
+        stencil_.clear();
+        const int m = (int)std::ceil(r / geom_.res + 0.5);
+        for (int z = -m; z <= m; ++z)
+            for (int y = -m; y <= m; ++y)
+                for (int x = -m; x <= m; ++x)
+                {
+                    // Distance from the centre cell's centre to the offset cell's box.
+                    const Eigen::Vector3d o(x, y, z);
+                    const Eigen::Vector3d gap = ((o.cwiseAbs() * geom_.res).array() - 0.5 * geom_.res).cwiseMax(0.0);
+                    if (gap.squaredNorm() < r * r)
+                        stencil_.emplace_back(x, y, z);
+                }
+        // Counts over the current states (cells outside the grid count as non-free forever).
+        clear_.assign(geom_.size(), 0);
+        for (std::size_t i = 0; i < geom_.size(); ++i)
+        {
+            const Cell c = geom_.cellOfIndex(i);
+            std::uint16_t n = 0;
+            for (const Cell &o : stencil_)
+                if (state(Cell(c + o)) != Voxel::Free)
+                    ++n;
+            clear_[i] = n;
+        }
     }
 
     void ExplorationMap::record(std::size_t i, Voxel before, Voxel after, const Cell &c)
     {
         cells_[i] = (std::uint8_t)after;
+        if (clearR_ > 0 && (before == Voxel::Free) != (after == Voxel::Free))
+        {
+            // The cell entered or left the stencils of the cells around it.
+            const int delta = after == Voxel::Free ? -1 : 1;
+            for (const Cell &o : stencil_)
+            {
+                const Cell q = c - o;
+                if (geom_.inside(q))
+                    clear_[geom_.index(q)] += delta;
+            }
+        }
         if (before == Voxel::Unknown && taskCells_.contains(c))
             ++knownInTask_;
         if (stamp_[i] != frame_ + 1)
@@ -56,10 +97,7 @@ namespace ompl_scope
             const Eigen::Vector3d end = frame.ends[r].cast<double>();
             const Cell endCell = geom_.cellOf(end);
             const bool hit = frame.hit[r] != 0;
-            traverseCells(geom_, frame.origin, end, [&](const Cell &c) {
-                if (!geom_.inside(c))
-                    return false;
-                const std::size_t i = geom_.index(c);
+            traverseGrid(geom_, frame.origin, end, [&](std::size_t i, const Cell &c) {
                 const Voxel before = (Voxel)cells_[i];
                 if (hit && c == endCell)
                 {
@@ -90,6 +128,12 @@ namespace ompl_scope
 
     bool ExplorationMap::sphereFree(const Eigen::Vector3d &p, double r) const
     {
+        if (r == clearR_ && r > 0)
+        {
+            const Cell c = geom_.cellOf(p);
+            if ((geom_.center(c) - p).squaredNorm() < 1e-12)
+                return cellSafe(c);
+        }
         const Cell lo = geom_.cellOf(p - Eigen::Vector3d::Constant(r));
         const Cell hi = geom_.cellOf(p + Eigen::Vector3d::Constant(r));
         const double r2 = r * r;

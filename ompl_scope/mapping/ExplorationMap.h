@@ -88,6 +88,14 @@ namespace ompl_scope
         /** \brief True when every cell within radius r of p is free (unknown and occupied are not). */
         bool sphereFree(const Eigen::Vector3d &p, double r) const;
 
+        /** \brief Keeps, for every cell, the number of non-free cells a sphere of radius r at its
+            centre overlaps, updated with every change; makes cellSafe() O(1). Call before use. */
+        void trackClearance(double r);
+        /** \brief Radius given to trackClearance (0 when not tracking). */
+        double clearanceRadius() const { return clearR_; }
+        /** \brief True when a sphere of clearanceRadius() at c's centre overlaps only free cells. */
+        bool cellSafe(const Cell &c) const { return geom_.inside(c) && clear_[geom_.index(c)] == 0; }
+
     private:
         void record(std::size_t i, Voxel before, Voxel after, const Cell &c);
 
@@ -100,5 +108,8 @@ namespace ompl_scope
         std::size_t knownInTask_{0};
         MapUpdate update_;
         MapUpdate pending_;
+        double clearR_{0.0};
+        std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
+        std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil
     };
 }  // namespace ompl_scope

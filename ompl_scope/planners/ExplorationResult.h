@@ -63,12 +63,18 @@ namespace ompl_scope
         std::vector<double> total_ms;
         /** \brief Sum over iterations of each stage (ms), and the count of iterations it ran in. */
         std::map<std::string, std::pair<double, std::size_t>> stage_ms;
+        /** \brief Per-frame perception time summed over the run (ms): sensing, mapping, frontier. */
+        std::map<std::string, double> perception_ms;
+        /** \brief Frames sensed. */
+        std::size_t frames{0};
         /** \brief Ground-truth collision episodes of the flown path. */
         std::size_t collisions{0};
         /** \brief Wall time of the run (s). */
         double wall_time_s{0};
         /** \brief Peak resident memory of the process (MB). */
         double peak_rss_mb{0};
+        /** \brief Areas blacklisted because goals kept circling them without progress. */
+        std::size_t loiters{0};
         /** \brief Goals the trajectory stage could not reach (blacklisted). */
         std::size_t failed_goals{0};
         /** \brief Flown trajectory at the frame rate. */

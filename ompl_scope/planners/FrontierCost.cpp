@@ -7,31 +7,37 @@
 
 namespace ompl_scope
 {
-    FrontierCost::FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, double budget)
+    FrontierCost::FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, std::size_t expansions)
       : checker_(checker)
       , limits_(limits)
       , search_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
                 [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-                    return sampledSegmentValid([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
-                                               a, b, 0.5 * checker.resolution());
+                    return checker.segmentFreeInGrid(a, b);
                 })
     {
-        search_.params().step = 0.3;
-        search_.params().time_budget = budget;
+        // Bounded by expansions, not wall time, so that deterministic runs repeat exactly; the
+        // wall budget only guards against pathological maps.
+        search_.params().step = 3 * checker.resolution();
+        search_.params().max_expansions = expansions;
+        search_.params().time_budget = 1.0;
     }
 
     std::optional<double> FrontierCost::pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)
     {
-        auto free = [this](const Eigen::Vector3d &p) { return checker_.isFreeInGrid(p); };
-        if (sampledSegmentValid(free, a, b, 0.5 * checker_.resolution()))
+        if (checker_.segmentFreeInGrid(a, b))
         {
             if (path)
                 *path = {a, b};
             return (b - a).norm();
         }
-        auto found = search_.search(a, b);
+        // Search from the centre of the start's cell so the lattice nodes are cell centres.
+        const Eigen::Vector3d s = checker_.snapToCell(a);
+        if (!checker_.segmentFreeInGrid(a, s))
+            return std::nullopt;
+        auto found = search_.search(s, b);
         if (!found)
             return std::nullopt;
+        found->insert(found->begin(), a);
         if (path)
             *path = *found;
         return ompl_scope::pathLength(*found);

@@ -10,13 +10,13 @@
 namespace ompl_scope
 {
     /** \brief Path lengths on the known map (straight line when the segment is free, else A* on a
-        0.3 m lattice with a small budget, as FUEL does) and FUEL's cost
+        0.3 m lattice with a bounded number of expansions, as FUEL bounds its A*) and FUEL's cost
         max(L / v_max + w_dir * angle(v0, p1 - p0), |dyaw| / yaw_rate). */
     class FrontierCost
     {
     public:
         /** \brief Cost model on checker with the vehicle limits. */
-        FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, double astarBudgetS = 0.002);
+        FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, std::size_t expansions = 20000);
         /** \brief Length of a known-free path a-b, or nullopt when none was found. */
         std::optional<double> pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
                                          Waypoints *path = nullptr);

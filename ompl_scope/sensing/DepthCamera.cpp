@@ -65,10 +65,9 @@ namespace ompl_scope
             const Eigen::Vector3d far = p + config_.range * d;
             Cell hitCell;
             bool hit = false;
-            traverseCells(g, p, far, [&](const Cell &c) {
-                if (!g.inside(c))
-                    return false;  // leaving the map: treat like max range
-                if (truth.occupied(c))
+            const std::uint8_t *occ = truth.data().data();
+            traverseGrid(g, p, far, [&](std::size_t i, const Cell &c) {
+                if (occ[i])
                 {
                     hit = true;
                     hitCell = c;

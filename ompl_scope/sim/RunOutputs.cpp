@@ -39,6 +39,31 @@ namespace ompl_scope
         }
     }  // namespace
 
+    void writeTopDown(std::ostream &os, const ExplorationMap &map)
+    {
+        // Columns over the task box's height band: occupied if any cell is, else free if any is.
+        const GridGeometry &g = map.geometry();
+        const CellBox &tb = map.taskCells();
+        os << "P5\n" << g.dims.x() << ' ' << g.dims.y() << "\n255\n";
+        for (int y = g.dims.y() - 1; y >= 0; --y)
+            for (int x = 0; x < g.dims.x(); ++x)
+            {
+                unsigned char v = 128;
+                for (int z = tb.min.z(); z <= tb.max.z(); ++z)
+                {
+                    const Voxel s = map.state(Cell(x, y, z));
+                    if (s == Voxel::Occupied)
+                    {
+                        v = 0;
+                        break;
+                    }
+                    if (s == Voxel::Free)
+                        v = 255;
+                }
+                os.put((char)v);
+            }
+    }
+
     std::string summaryJson(const RunInfo &info, const ExplorationResult &r)
     {
         std::ostringstream o;
@@ -75,8 +100,18 @@ namespace ompl_scope
             first = false;
         }
         o << "},\n";
+        o << "  \"perception_ms\": {";
+        first = true;
+        for (const auto &kv : r.perception_ms)
+        {
+            o << (first ? "" : ", ") << str(kv.first) << ": " << num(r.frames ? kv.second / r.frames : 0.0);
+            first = false;
+        }
+        o << "},\n";
+        o << "  \"frames\": " << r.frames << ",\n";
         o << "  \"collisions\": " << r.collisions << ",\n";
         o << "  \"failed_goals\": " << r.failed_goals << ",\n";
+        o << "  \"loiters\": " << r.loiters << ",\n";
         o << "  \"wall_time_s\": " << num(r.wall_time_s) << ",\n";
         o << "  \"realtime_factor\": " << num(r.wall_time_s > 0 ? r.exploration_time_s / r.wall_time_s : 0) << ",\n";
         o << "  \"peak_rss_mb\": " << num(r.peak_rss_mb) << "\n";
@@ -100,6 +135,7 @@ namespace ompl_scope
                 os << c.first << ',' << c.second << '\n';
         });
         sim.mirror().writeBinary(dir + "/map.bt");
+        writeFileAtomically(dir + "/map_topdown.pgm", [&](std::ostream &os) { writeTopDown(os, sim.map()); });
         planner.writeOutputs(dir);
         // The summary goes last: its presence marks a finished run.
         writeFileAtomically(dir + "/summary.json", [&](std::ostream &os) { os << summaryJson(info, r); });

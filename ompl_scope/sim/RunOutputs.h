@@ -4,6 +4,7 @@
 #include "ompl_scope/planners/ExplorationPlanner.h"
 #include "ompl_scope/sim/Simulator.h"
 
+#include <ostream>
 #include <string>
 
 namespace ompl_scope
@@ -20,6 +21,10 @@ namespace ompl_scope
         /** \brief Deterministic mode. */
         bool deterministic{false};
     };
+
+    /** \brief Top-down PGM of map over the task box's height band (0 occupied, 255 free, 128
+        unknown; row 0 at max y). */
+    void writeTopDown(std::ostream &os, const ExplorationMap &map);
 
     /** \brief summary.json text of a run. */
     std::string summaryJson(const RunInfo &info, const ExplorationResult &r);

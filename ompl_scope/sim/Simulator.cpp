@@ -75,6 +75,7 @@ namespace ompl_scope
     {
         const GridGeometry g = GridGeometry::fromBox(problem_.map_bounds, problem_.resolution);
         map_ = std::make_unique<ExplorationMap>(g, problem_.task_box);
+        map_->trackClearance(problem_.vehicle.radius);
         mirror_ = std::make_unique<OctomapMirror>(*map_);
         camera_ = std::make_unique<DepthCamera>(problem_.sensor, options_.seed);
         frontier_ = std::make_unique<FrontierManager>(*map_, *camera_, problem_.vehicle.radius, options_.frontier);
@@ -122,6 +123,23 @@ namespace ompl_scope
         return episodes;
     }
 
+    bool Simulator::loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const
+    {
+        const std::size_t k = (std::size_t)std::max(2, options_.loiter_goals);
+        if (goals.size() > k)
+            goals.erase(goals.begin(), goals.end() - k);
+        if (goals.size() < k || map_->coverage() - goals.front().second >= options_.loiter_gain)
+            return false;
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        for (const auto &g : goals)
+            m += g.first;
+        m /= (double)goals.size();
+        for (const auto &g : goals)
+            if ((g.first - m).norm() > options_.loiter_radius)
+                return false;
+        return true;
+    }
+
     ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
     {
         if (!checker_)
@@ -160,6 +178,8 @@ namespace ompl_scope
         flight.cur = hoverAt(problem_.start, problem_.start_yaw);
         bool haveGoal = false;
         Eigen::Vector3d goal = problem_.start;
+        bool goalVisited = false;
+        std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
         double lastPlan = -1e9, busyUntil = 0.0, lastCharge = 0.05;
         double lastCoverage = 0.0, lastProgressT = 0.0;
         int consecutiveFailures = 0;
@@ -183,8 +203,11 @@ namespace ompl_scope
             const TrajectorySample s = flight.at(t);
 
             // Sense and map.
-            const auto tMap = Clock::now();
+            const auto tSense = Clock::now();
             const DepthFrame frame = camera_->capture(*scene_->truth, s.p, s.yaw);
+            res.perception_ms["sensing"] += msSince(tSense);
+            ++res.frames;
+            const auto tMap = Clock::now();
             const MapUpdate &upd = map_->integrate(frame);
             mirror_->apply(upd);
             if (esdf_ && planner.needsEsdf())
@@ -193,7 +216,15 @@ namespace ompl_scope
             const auto tFront = Clock::now();
             frontier_->update(upd);
             const double frontierMs = msSince(tFront);
+            res.perception_ms["mapping"] += mappingMs;
+            res.perception_ms["frontier"] += frontierMs;
             appendUpdate(pending, upd);
+            if (haveGoal && !goalVisited && flight.remaining(t) <= 0.0 && (s.p - goal).norm() < 0.3)
+            {
+                // Arrived and sensed from the goal: what it could not clear, it never will.
+                frontier_->markVisited(goal);
+                goalVisited = true;
+            }
 
             const double cov = map_->coverage();
             res.coverage.emplace_back(t, cov);
@@ -296,7 +327,22 @@ namespace ompl_scope
                             flight.next = std::move(built->trajectory);
                             flight.nextStart = switchAt;
                             flight.hasNext = true;
+                            if ((pr.goal - goal).norm() > 0.3)
+                            {
+                                recentGoals.emplace_back(pr.goal, map_->coverage());
+                                if (loitering(recentGoals))
+                                {
+                                    // A livelock: goals keep circling one spot without progress.
+                                    Eigen::Vector3d m = Eigen::Vector3d::Zero();
+                                    for (const auto &g : recentGoals)
+                                        m += g.first;
+                                    blacklist_.add(m / (double)recentGoals.size(), options_.loiter_radius);
+                                    ++res.loiters;
+                                    recentGoals.clear();
+                                }
+                            }
                             goal = pr.goal;
+                            goalVisited = false;
                             haveGoal = true;
                         }
                     }
@@ -314,7 +360,6 @@ namespace ompl_scope
             }
             t = tNext;
         }
-        (void)goal;
         res.exploration_time_s = t;
         res.coverage_m3 = map_->coverage();
         res.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();

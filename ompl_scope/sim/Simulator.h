@@ -31,6 +31,13 @@ namespace ompl_scope
         double start_clear_radius{0.5};
         /** \brief End the run when coverage grows less than 0.1 m^3 for this long (s). */
         double no_progress_timeout_s{60.0};
+        /** \brief Livelock guard: when this many consecutive goals lie within loiter_radius of
+            their mean and coverage grew less than loiter_gain over them, the area is blacklisted. */
+        int loiter_goals{6};
+        /** \brief Radius of a loitering area (m). */
+        double loiter_radius{1.5};
+        /** \brief Coverage gain (m^3) that counts as progress over loiter_goals goals. */
+        double loiter_gain{2.0};
         /** \brief End the run after this many consecutive failed goals. */
         int max_consecutive_failures{40};
         /** \brief Shared frontier settings. */
@@ -72,6 +79,7 @@ namespace ompl_scope
     private:
         struct RunState;
         void initialObservation();
+        bool loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
         std::size_t auditSegment(const Eigen::Vector3d &a, const Eigen::Vector3d &b, bool &inCollision) const;
 
         Problem problem_;

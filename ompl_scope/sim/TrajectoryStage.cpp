@@ -10,13 +10,16 @@ namespace ompl_scope
       : checker_(checker)
       , si_(std::move(si))
       , point_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); })
-      , segment_([this](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-          return sampledSegmentValid(point_, a, b, 0.5 * checker_.resolution());
+      , segment_([&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+          return checker.segmentFreeInGrid(a, b);
       })
       , search_(point_, segment_)
       , timing_(segment_, limits)
     {
-        search_.params().time_budget = 0.05;
+        // Expansion-bounded (deterministic); the wall budget is only a guard.
+        search_.params().max_expansions = 200000;
+        search_.params().step = 2 * checker.resolution();
+        search_.params().time_budget = 2.0;
     }
 
     std::optional<StageResult> TrajectoryStage::build(const VehicleState &start, const PlanResult &goal)
@@ -37,10 +40,16 @@ namespace ompl_scope
         }
         if (path.empty())
         {
-            auto found = search_.search(start.position, goal.goal);
+            // Lattice anchored at the start cell's centre: its nodes are cell centres (O(1) tests).
+            const Eigen::Vector3d s = checker_.snapToCell(start.position);
+            if (!segment_(start.position, s))
+                return std::nullopt;
+            auto found = search_.search(s, goal.goal);
             if (!found)
                 return std::nullopt;
             path = std::move(*found);
+            if ((path.front() - start.position).norm() > 1e-9)
+                path.insert(path.begin(), start.position);
         }
         StageResult r;
         r.waypoints = shortcut(path, si_, segment_);

@@ -52,4 +52,88 @@ namespace ompl_scope
             tMax[axis] += tDelta[axis];
         }
     }
+    /** \brief Clips segment a-b to box; false when it misses the box. On success a and b are
+        moved onto the box (a nudged inwards along the segment so its cell is inside). */
+    inline bool clipSegment(const Box3 &box, Eigen::Vector3d &a, Eigen::Vector3d &b)
+    {
+        double t0 = 0.0, t1 = 1.0;
+        const Eigen::Vector3d d = b - a;
+        for (int i = 0; i < 3; ++i)
+        {
+            if (std::abs(d[i]) < 1e-15)
+            {
+                if (a[i] < box.min[i] || a[i] > box.max[i])
+                    return false;
+                continue;
+            }
+            double ta = (box.min[i] - a[i]) / d[i], tb = (box.max[i] - a[i]) / d[i];
+            if (ta > tb)
+                std::swap(ta, tb);
+            t0 = std::max(t0, ta);
+            t1 = std::min(t1, tb);
+            if (t0 > t1)
+                return false;
+        }
+        const Eigen::Vector3d a0 = a;
+        a = a0 + d * t0;
+        b = a0 + d * t1;
+        return true;
+    }
+
+    /** \brief Hot-path DDA for segments inside the grid: visit(std::size_t index, const Cell &c) -> bool
+        for every cell from a's to b's, keeping the linear index incrementally (no bounds or index
+        arithmetic per cell). The segment is clipped to the grid first; cells outside are never
+        visited. Returns false if visit stopped it. */
+    template <typename Visit>
+    bool traverseGrid(const GridGeometry &g, Eigen::Vector3d a, Eigen::Vector3d b, Visit &&visit)
+    {
+        Box3 inner = g.bounds();
+        const Eigen::Vector3d eps = Eigen::Vector3d::Constant(1e-9 * g.res);
+        inner.min += eps;
+        inner.max -= eps;
+        if (!clipSegment(inner, a, b))
+            return true;
+        Cell c = g.cellOf(a).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones());
+        const Cell last = g.cellOf(b).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones());
+        const Eigen::Vector3d d = b - a;
+        const std::ptrdiff_t stride[3] = {1, (std::ptrdiff_t)g.dims.x(), (std::ptrdiff_t)g.dims.x() * g.dims.y()};
+        int step[3];
+        double tMax[3], tDelta[3];
+        for (int i = 0; i < 3; ++i)
+        {
+            if (d[i] > 0)
+            {
+                step[i] = 1;
+                tDelta[i] = g.res / d[i];
+                tMax[i] = (g.origin[i] + (c[i] + 1) * g.res - a[i]) / d[i];
+            }
+            else if (d[i] < 0)
+            {
+                step[i] = -1;
+                tDelta[i] = -g.res / d[i];
+                tMax[i] = (g.origin[i] + c[i] * g.res - a[i]) / d[i];
+            }
+            else
+            {
+                step[i] = 0;
+                tDelta[i] = tMax[i] = std::numeric_limits<double>::infinity();
+            }
+        }
+        std::size_t idx = g.index(c);
+        int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
+        while (true)
+        {
+            if (!visit(idx, c))
+                return false;
+            if (remaining-- <= 0)
+                return true;
+            const int axis = (tMax[0] < tMax[1]) ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
+            c[axis] += step[axis];
+            // Rounding can step out of the grid on the last cells: stop there.
+            if (c[axis] < 0 || c[axis] >= g.dims[axis])
+                return true;
+            idx += step[axis] * stride[axis];
+            tMax[axis] += tDelta[axis];
+        }
+    }
 }  // namespace ompl_scope
