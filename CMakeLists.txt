@@ -46,12 +46,24 @@ target_link_libraries(ompl_scope PUBLIC
   PRIVATE yaml-cpp)
 target_compile_options(ompl_scope PRIVATE -Wall -Wextra)
 
+# The benchmark harness's own code (benchmarks/harness/*.cpp), shared by its executables.
+file(GLOB OMPL_SCOPE_HARNESS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/harness/*.cpp)
+if(OMPL_SCOPE_HARNESS)
+  add_library(ompl_scope_harness STATIC ${OMPL_SCOPE_HARNESS})
+  target_link_libraries(ompl_scope_harness PUBLIC ompl_scope)
+  target_include_directories(ompl_scope_harness PUBLIC ${CMAKE_SOURCE_DIR}/benchmarks)
+  target_compile_definitions(ompl_scope_harness PUBLIC OMPL_SCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()
+
 # Executables: one per benchmarks/*.cpp file.
 file(GLOB OMPL_SCOPE_TOOLS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/benchmarks/*.cpp)
 foreach(src ${OMPL_SCOPE_TOOLS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE ompl_scope yaml-cpp)
+  if(TARGET ompl_scope_harness)
+    target_link_libraries(${name} PRIVATE ompl_scope_harness)
+  endif()
 endforeach()
 
 if(OMPL_SCOPE_BUILD_BENCHMARKS)

@@ -97,6 +97,9 @@ namespace ompl_scope
         StageTimer &timer;
         /** \brief Time left on the current trajectory at state.time (s); 0 when hovering. */
         double remaining_s{0.0};
+        /** \brief The ground truth. Only the known-map oracle may read it; exploration planners
+            must not. */
+        const TruthGrid *truth{nullptr};
     };
 
     /** \brief Answer of one planning iteration. */

@@ -260,11 +260,14 @@ namespace ompl_scope
                 timer.clear();
                 const auto tPlan = Clock::now();
                 PlanningContext ctx{problem_, *map_, *frontier_, esdf_.get(), *checker_, blacklist_, *camera_,
-                                    pending, start, timer, std::max(0.0, flight.remaining(t + lead))};
-                PlanResult pr;
+                                    pending, start, timer, std::max(0.0, flight.remaining(t + lead)),
+                                    scene_->truth.get()};
+                const PlanResult pr = planner.plan(ctx);
                 {
-                    ScopedStage st(timer, "planner");
-                    pr = planner.plan(ctx);
+                    // Time the planner did not attribute to a stage of its own.
+                    const double unattributed = msSince(tPlan) - timer.total();
+                    if (unattributed > 1e-3)
+                        timer.add(timer.stages().empty() ? "planner" : "other", unattributed);
                 }
                 pending = MapUpdate();
                 ++res.iterations;
