@@ -7,7 +7,8 @@
 namespace ompl_scope
 {
     ExplorationMap::ExplorationMap(const GridGeometry &geom, const Box3 &task)
-      : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0)
+      : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0),
+        blocks_(BlockGrid::of(geom)), blockNonFree_(blocks_.size(), 64)
     {
         // A cell counts for coverage when its centre lies in the task box.
         const double h = geom.res * 0.5;
@@ -22,6 +23,7 @@ namespace ompl_scope
         std::fill(stamp_.begin(), stamp_.end(), 0u);
         frame_ = 0;
         knownInTask_ = 0;
+        std::fill(blockNonFree_.begin(), blockNonFree_.end(), 64);
         update_ = MapUpdate();
         pending_ = MapUpdate();
         if (clearR_ > 0)
@@ -59,6 +61,8 @@ namespace ompl_scope
     void ExplorationMap::record(std::size_t i, Voxel before, Voxel after, const Cell &c)
     {
         cells_[i] = (std::uint8_t)after;
+        if ((before == Voxel::Free) != (after == Voxel::Free))
+            blockNonFree_[blocks_.indexOfCell(c)] += after == Voxel::Free ? -1 : 1;
         if (clearR_ > 0 && (before == Voxel::Free) != (after == Voxel::Free))
         {
             // The cell entered or left the stencils of the cells around it.
@@ -97,7 +101,10 @@ namespace ompl_scope
             const Eigen::Vector3d end = frame.ends[r].cast<double>();
             const Cell endCell = geom_.cellOf(end);
             const bool hit = frame.hit[r] != 0;
-            traverseGrid(geom_, frame.origin, end, [&](std::size_t i, const Cell &c) {
+            // All-free blocks are jumped over: marking their cells free again would change nothing.
+            traverseGridSkipping(
+                geom_, blocks_, frame.origin, end, [&](std::size_t b) { return blockNonFree_[b] == 0; },
+                [&](std::size_t i, const Cell &c) {
                 const Voxel before = (Voxel)cells_[i];
                 if (hit && c == endCell)
                 {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ompl_scope/world/Grid.h"
+#include "ompl_scope/world/Raycast.h"
 
 #include <Eigen/Core>
 #include <cstdint>
@@ -111,5 +112,7 @@ namespace ompl_scope
         double clearR_{0.0};
         std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
         std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil
+        BlockGrid blocks_;
+        std::vector<std::uint8_t> blockNonFree_;  // non-free cells per block: 0 = skippable by rays
     };
 }  // namespace ompl_scope

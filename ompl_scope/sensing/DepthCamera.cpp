@@ -48,6 +48,16 @@ namespace ompl_scope
     DepthFrame DepthCamera::capture(const TruthGrid &truth, const Eigen::Vector3d &pIn, double yaw)
     {
         const GridGeometry &g = truth.geometry();
+        if (maskOf_ != &truth)
+        {
+            // The truth is static: find its empty blocks once.
+            blocks_ = BlockGrid::of(g);
+            emptyBlock_.assign(blocks_.size(), 1);
+            for (std::size_t i = 0; i < g.size(); ++i)
+                if (truth.data()[i])
+                    emptyBlock_[blocks_.indexOfCell(g.cellOfIndex(i))] = 0;
+            maskOf_ = &truth;
+        }
         DepthFrame f;
         Eigen::Vector3d p = pIn;
         if (config_.pose_jitter > 0)
@@ -66,7 +76,8 @@ namespace ompl_scope
             Cell hitCell;
             bool hit = false;
             const std::uint8_t *occ = truth.data().data();
-            traverseGrid(g, p, far, [&](std::size_t i, const Cell &c) {
+            traverseGridSkipping(g, blocks_, p, far, [&](std::size_t b) { return emptyBlock_[b] != 0; },
+                                 [&](std::size_t i, const Cell &c) {
                 if (occ[i])
                 {
                     hit = true;

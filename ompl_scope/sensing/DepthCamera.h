@@ -33,5 +33,8 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> dirs_;  // unit rays in the camera frame (x forward, z up)
         double tanH_, tanV_;
         std::mt19937 rng_;
+        const TruthGrid *maskOf_{nullptr};     // truth the block mask was built for
+        BlockGrid blocks_;
+        std::vector<std::uint8_t> emptyBlock_;  // 1 = no occupied truth cell: rays skip it
     };
 }  // namespace ompl_scope
