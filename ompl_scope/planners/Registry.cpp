@@ -1,6 +1,10 @@
 #include "ompl_scope/planners/Registry.h"
 
 #include "ompl_scope/planners/NearestFrontierPlanner.h"
+#include "ompl_scope/planners/FaepPlanner.h"
+#include "ompl_scope/planners/FalconPlanner.h"
+#include "ompl_scope/planners/FuelPlanner.h"
+#include "ompl_scope/planners/ScopePlanner.h"
 #include "ompl_scope/util/Error.h"
 
 namespace ompl_scope
@@ -8,6 +12,10 @@ namespace ompl_scope
     PlannerRegistry PlannerRegistry::builtin()
     {
         PlannerRegistry r;
+        r.add("scope", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<ScopePlanner>(si); });
+        r.add("falcon", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FalconPlanner>(si); });
+        r.add("fuel", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FuelPlanner>(si); });
+        r.add("faep", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FaepPlanner>(si); });
         r.add("nearest_frontier", [](const ompl::base::SpaceInformationPtr &si) {
             return std::make_shared<NearestFrontierPlanner>(si);
         });
