@@ -1,0 +1,92 @@
+#!/usr/bin/python3
+"""table.py DB OUTDIR: the paper's Table I (per scene and method) from an ompl_scope results.db.
+
+Writes OUTDIR/table.md and OUTDIR/table.csv. Columns: exploration time (s), computation per
+planning iteration (ms; pooled over all iterations of all runs), flight speed (m/s), path length
+(m), coverage (m^3), each mean and std over runs; successes / runs (solved = exploration
+completed); T / T_oracle (mean of the per-run ratios); T_oracle of the scene.
+"""
+import csv
+import math
+import os
+import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import connect, experiments, mean_std, order_planners, runs  # noqa: E402
+
+
+def pooled_compute(rs):
+    """Mean and std of planning ms over every iteration, from per-run mean, std and count."""
+    n = sum((r.get("iterations") or 0) for r in rs)
+    if n == 0:
+        return None, None
+    m = sum(r["planning_ms_mean"] * r["iterations"] for r in rs if r.get("iterations")) / n
+    sq = sum((r["planning_ms_std"] ** 2 + r["planning_ms_mean"] ** 2) * r["iterations"]
+             for r in rs if r.get("iterations")) / n
+    return m, math.sqrt(max(0.0, sq - m * m))
+
+
+def fmt(m, s=None, digits=2):
+    if m is None:
+        return "-"
+    return f"{m:.{digits}f}" if s is None else f"{m:.{digits}f} ± {s:.{digits}f}"
+
+
+def main():
+    if len(sys.argv) != 3:
+        raise SystemExit(__doc__)
+    db, outdir = sys.argv[1], sys.argv[2]
+    con = connect(db)
+    exps = experiments(con)
+    allruns = runs(con)
+    rows = []
+    for scene in sorted(exps):
+        t_oracle = exps[scene].get("t_oracle")
+        srs = [r for r in allruns if r["scene"] == scene]
+        for planner in order_planners({r["planner"] for r in srs}):
+            rs = [r for r in srs if r["planner"] == planner]
+            g = lambda k: [r.get(k) for r in rs]  # noqa: E731
+            t = mean_std(g("exploration_time"))
+            c = pooled_compute(rs)
+            v = mean_std(g("flight_speed"))
+            p = mean_std(g("path_length"))
+            cov = mean_std(g("coverage_m3"))
+            ratio = mean_std(g("t_over_oracle"))
+            succ = sum(1 for r in rs if r.get("solved"))
+            coll = sum((r.get("collisions") or 0) for r in rs)
+            rows.append(dict(scene=scene, method=planner, runs=len(rs), success=succ,
+                             time_mean=t[0], time_std=t[1], compute_mean=c[0], compute_std=c[1],
+                             speed_mean=v[0], speed_std=v[1], path_mean=p[0], path_std=p[1],
+                             coverage_mean=cov[0], coverage_std=cov[1], t_over_oracle=ratio[0],
+                             t_over_oracle_std=ratio[1], t_oracle=t_oracle, collisions=coll))
+    os.makedirs(outdir, exist_ok=True)
+    keys = list(rows[0].keys()) if rows else []
+    with open(os.path.join(outdir, "table.csv.tmp"), "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=keys)
+        w.writeheader()
+        for r in rows:
+            w.writerow({k: ("" if r[k] is None else r[k]) for k in keys})
+    os.replace(os.path.join(outdir, "table.csv.tmp"), os.path.join(outdir, "table.csv"))
+    lines = ["| scene | method | time (s) | compute (ms) | speed (m/s) | path (m) | coverage (m³) "
+             "| success | T / T_oracle |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+    last = None
+    for r in rows:
+        scene = r["scene"] if r["scene"] != last else ""
+        if scene and r["t_oracle"]:
+            scene += f" (T_oracle {r['t_oracle']:.1f} s)"
+        last = r["scene"]
+        lines.append(f"| {scene} | {r['method']} | {fmt(r['time_mean'], r['time_std'])} | "
+                     f"{fmt(r['compute_mean'], r['compute_std'])} | {fmt(r['speed_mean'], r['speed_std'])} | "
+                     f"{fmt(r['path_mean'], r['path_std'])} | {fmt(r['coverage_mean'], r['coverage_std'], 1)} | "
+                     f"{r['success']}/{r['runs']} | {fmt(r['t_over_oracle'], r['t_over_oracle_std'])} |")
+    notes = ("\nMean ± std over runs; compute = planning time per iteration (wall clock, pooled over "
+             "iterations); success = exploration completed (no reachable frontier left) within the "
+             "time limit; T_oracle = exploration time of the known-map oracle (a heuristic reference, "
+             "not a bound: ratios below 1 are possible).\n")
+    with open(os.path.join(outdir, "table.md.tmp"), "w") as f:
+        f.write("\n".join(lines) + "\n" + notes)
+    os.replace(os.path.join(outdir, "table.md.tmp"), os.path.join(outdir, "table.md"))
+
+
+if __name__ == "__main__":
+    main()
