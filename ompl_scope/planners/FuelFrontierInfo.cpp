@@ -1,0 +1,156 @@
+#include "ompl_scope/planners/FuelFrontierInfo.h"
+
+#include "ompl_scope/trajectory/Trajectory.h"
+
+#include <algorithm>
+#include <cmath>
+#include <unordered_set>
+
+namespace ompl_scope
+{
+    FuelPathCost::FuelPathCost(const MapValidityChecker &checker, const FuelCostParams &params)
+      : checker_(checker)
+      , params_(params)
+      , search_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
+                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+                    return checker.segmentFreeInGrid(a, b);
+                })
+    {
+        search_.params().step = params.astar_step;
+        search_.params().max_expansions = params.astar_expansions;
+        search_.params().heuristic_weight = params.astar_weight;
+        // Bounded by expansions so that deterministic runs repeat; the wall budget is a guard only.
+        search_.params().time_budget = 1.0;
+    }
+
+    double FuelPathCost::length(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)
+    {
+        if (checker_.segmentFreeInGrid(a, b))
+        {
+            if (path)
+                *path = {a, b};
+            return (b - a).norm();
+        }
+        ++searches_;
+        // From the centre of the start's cell, so that the lattice nodes are cell centres (O(1) tests).
+        const Eigen::Vector3d s = checker_.snapToCell(a);
+        if (!checker_.isFreeInGrid(s) || !checker_.segmentFreeInGrid(a, s))
+            return params_.unreachable;
+        auto found = search_.search(s, b);
+        if (!found)
+            return params_.unreachable;
+        if ((found->front() - a).norm() > 1e-9)
+            found->insert(found->begin(), a);
+        const double L = pathLength(*found);
+        if (path)
+            *path = std::move(*found);
+        return L;
+    }
+
+    double FuelPathCost::cost(double L, const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
+                              const Eigen::Vector3d &p1, double yaw1, const FuelCostParams &params)
+    {
+        double t = L / params.v_max;
+        const Eigen::Vector3d d = p1 - p0;
+        if (v0.norm() > 1e-3 && d.norm() > 1e-6)
+            t += params.w_dir * std::acos(std::clamp(v0.normalized().dot(d.normalized()), -1.0, 1.0));
+        const double tYaw = std::abs(wrapAngle(yaw1 - yaw0)) / params.yaw_rate;
+        return std::max(t, tYaw);
+    }
+
+    FuelFrontierInfo::SyncStats FuelFrontierInfo::syncEntries(const FrontierManager &frontier,
+                                                              const Blacklist &blacklist)
+    {
+        SyncStats st;
+        std::unordered_map<int, std::size_t> old = std::move(slot_);
+        std::vector<Entry> prev = std::move(entries_);
+        entries_.clear();
+        slot_.clear();
+        std::unordered_set<int> kept;
+        for (const auto &c : frontier.clusters())
+        {
+            if (c.viewpoints.empty())
+                continue;  // dormant: never targeted
+            auto it = old.find(c.id);
+            // An entry stays while its cluster is unchanged and its top viewpoint is usable.
+            if (it != old.end() && !blacklist.contains(prev[it->second].views.front().position))
+            {
+                kept.insert(c.id);
+                slot_[c.id] = entries_.size();
+                entries_.push_back(std::move(prev[it->second]));
+                continue;
+            }
+            Entry e;
+            e.id = c.id;
+            e.mean = c.mean;
+            e.box = c.box;
+            e.cells = c.cells;
+            for (const auto &v : c.viewpoints)
+                if (!blacklist.contains(v.position))
+                    e.views.push_back(v);
+            if (e.views.empty())
+                continue;
+            slot_[c.id] = entries_.size();
+            entries_.push_back(std::move(e));
+            ++st.added;
+        }
+        // Erase the rows and columns of the entries that went away (and of re-made ones).
+        std::vector<int> gone;
+        for (const auto &kv : old)
+            if (!kept.count(kv.first))
+                gone.push_back(kv.first);
+        st.removed = gone.size();
+        if (!gone.empty())
+            for (auto it = pair_.begin(); it != pair_.end();)
+            {
+                const int a = (int)(it->first >> 32), b = (int)(std::uint32_t)it->first;
+                if (!kept.count(a) || !kept.count(b))
+                    it = pair_.erase(it);
+                else
+                    ++it;
+            }
+        return st;
+    }
+
+    std::size_t FuelFrontierInfo::updateCosts(FuelPathCost &cost)
+    {
+        std::size_t n = 0;
+        const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < entries_.size(); ++i)
+            for (std::size_t j = i + 1; j < entries_.size(); ++j)
+            {
+                const std::uint64_t k = key(entries_[i].id, entries_[j].id);
+                if (pair_.count(k))
+                    continue;
+                const Viewpoint &a = entries_[i].views.front(), &b = entries_[j].views.front();
+                pair_[k] = cost.full(a.position, zero, a.yaw, b.position, b.yaw);
+                ++n;
+            }
+        return n;
+    }
+
+    double FuelFrontierInfo::cost(std::size_t i, std::size_t j) const
+    {
+        if (i == j)
+            return 0.0;
+        auto it = pair_.find(key(entries_[i].id, entries_[j].id));
+        return it == pair_.end() ? 1e6 : it->second;
+    }
+
+    bool FuelFrontierInfo::anyCovered(const FrontierManager &frontier, const CellBox &box, double fraction) const
+    {
+        if (box.empty())
+            return false;
+        for (const auto &e : entries_)
+        {
+            if ((e.box.max.array() < box.min.array()).any() || (e.box.min.array() > box.max.array()).any())
+                continue;
+            const std::size_t thresh = std::max<std::size_t>(1, (std::size_t)(fraction * e.cells.size()));
+            std::size_t lost = 0;
+            for (std::size_t c : e.cells)
+                if (!frontier.isFrontier(c) && ++lost >= thresh)
+                    return true;
+        }
+        return false;
+    }
+}  // namespace ompl_scope

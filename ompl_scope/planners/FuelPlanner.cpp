@@ -1,0 +1,275 @@
+#include "ompl_scope/planners/FuelPlanner.h"
+
+#include "ompl_scope/planners/FrontierCost.h"
+#include "ompl_scope/tsp/Solver.h"
+#include "ompl_scope/util/AtomicFile.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <limits>
+
+namespace ompl_scope
+{
+    FuelPlanner::FuelPlanner(const ompl::base::SpaceInformationPtr &si, const std::string &name)
+      : ExplorationPlanner(si, name)
+    {
+        // The simulator asks every 0.5 s (FUEL's covered check starts 0.5 s after a replan);
+        // replanDue() decides whether that is a full replan or a Keep.
+        replanPeriod_ = 0.5;
+        replanBeforeEnd_ = 0.5;
+        declareParam<double>("w_dir", this, &FuelPlanner::setDirectionWeight, &FuelPlanner::getDirectionWeight,
+                             "0.0:0.1:10.0");
+        declareParam<double>("min_candidate_dist", this, &FuelPlanner::setMinCandidateDistance,
+                             &FuelPlanner::getMinCandidateDistance, "0.0:0.05:3.0");
+        declareParam<int>("refined_num", this, &FuelPlanner::setRefinedNum, &FuelPlanner::getRefinedNum, "1:1:20");
+        declareParam<double>("refined_radius", this, &FuelPlanner::setRefinedRadius, &FuelPlanner::getRefinedRadius,
+                             "0.0:0.5:30.0");
+        declareParam<int>("top_view_num", this, &FuelPlanner::setTopViewNum, &FuelPlanner::getTopViewNum, "1:1:50");
+        declareParam<double>("max_decay", this, &FuelPlanner::setMaxDecay, &FuelPlanner::getMaxDecay, "0.0:0.05:1.0");
+        declareParam<double>("periodic_replan", this, &FuelPlanner::setPeriodicReplan,
+                             &FuelPlanner::getPeriodicReplan, "0.1:0.1:10.0");
+        declareParam<double>("covered_fraction", this, &FuelPlanner::setCoveredFraction,
+                             &FuelPlanner::getCoveredFraction, "0.0:0.05:1.0");
+        declareParam<double>("astar_step", this, &FuelPlanner::setAstarStep, &FuelPlanner::getAstarStep,
+                             "0.1:0.1:1.0");
+        declareParam<int>("astar_expansions", this, &FuelPlanner::setAstarExpansions,
+                          &FuelPlanner::getAstarExpansions, "10:10:1000000");
+        declareParam<double>("astar_weight", this, &FuelPlanner::setAstarWeight, &FuelPlanner::getAstarWeight,
+                             "1.0:1.0:100000.0");
+        declareParam<double>("cost_yaw_rate", this, &FuelPlanner::setCostYawRate, &FuelPlanner::getCostYawRate,
+                             "0.0:0.05:6.3");
+    }
+
+    void FuelPlanner::resetExploration()
+    {
+        fis_.reset();
+        target_ = -1;
+        lastReplan_ = -1e9;
+        tour_.clear();
+        log_.clear();
+    }
+
+    PlanResult FuelPlanner::plan(const PlanningContext &ctx)
+    {
+        bool due;
+        {
+            ScopedStage st(ctx.timer, "trigger");
+            due = replanDue(ctx);
+        }
+        if (!due)
+        {
+            PlanResult keep;
+            keep.status = PlanResult::Status::Keep;
+            return keep;
+        }
+        return replan(ctx);
+    }
+
+    bool FuelPlanner::replanDue(const PlanningContext &ctx) const
+    {
+        if (target_ < 0 || ctx.remaining_s < getReplanBeforeEnd() || ctx.blacklist.contains(lastGoal_))
+            return true;
+        if (ctx.state.time - lastReplan_ >= periodic_)
+            return true;
+        return fis_.anyCovered(ctx.frontier, ctx.changes.box, coveredFraction_);
+    }
+
+    PlanResult FuelPlanner::replan(const PlanningContext &ctx)
+    {
+        const VehicleState &s = ctx.state;
+        params_.v_max = ctx.problem.vehicle.v_max;
+        params_.yaw_rate = costYawRate_ > 0 ? costYawRate_ : ctx.problem.vehicle.yaw_rate_max;
+        FuelPathCost cost(ctx.checker, params_);
+        lastReplan_ = s.time;
+        target_ = -1;
+
+        // Viewpoints: the FIS entries and each cluster's top viewpoint far enough from the vehicle.
+        FuelFrontierInfo::SyncStats sync;
+        std::vector<const Viewpoint *> top;
+        {
+            ScopedStage st(ctx.timer, "viewpoints");
+            sync = fis_.syncEntries(ctx.frontier, ctx.blacklist);
+            for (const auto &e : fis_.entries())
+            {
+                const Viewpoint *v = &e.views.front();
+                for (const auto &w : e.views)
+                    if ((w.position - s.position).norm() >= minDist_)
+                    {
+                        v = &w;
+                        break;
+                    }
+                top.push_back(v);
+            }
+        }
+        const auto &E = fis_.entries();
+        const int n = (int)E.size();
+        if (n == 0)
+            return PlanResult{};
+
+        // Cost matrix: FIS block (incremental), row 0 from the current state, column 0 free.
+        tsp::CostMatrix m(n + 1, 0.0);
+        std::size_t pairs = 0;
+        {
+            ScopedStage st(ctx.timer, "cost_matrix");
+            pairs = fis_.updateCosts(cost);
+            for (int i = 0; i < n; ++i)
+                for (int j = 0; j < n; ++j)
+                    if (i != j)
+                        m(i + 1, j + 1) = fis_.cost(i, j);
+            bool any = false;
+            double lo = 0.0;
+            for (int i = 0; i < n; ++i)
+            {
+                const double L = cost.length(s.position, top[i]->position);
+                any = any || L < params_.unreachable;
+                m(0, i + 1) = FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw,
+                                                 params_) +
+                              firstLegExtra(ctx, E[i], *top[i], L);
+                lo = std::min(lo, m(0, i + 1));
+            }
+            // Exactly one row-0 arc is in any open tour: a shift keeps the optimum, costs >= 0.
+            for (int i = 0; i < n && lo < 0; ++i)
+                m(0, i + 1) -= lo;
+            if (!any)
+            {
+                // The bounded A* found nothing: check with a full search before declaring the end.
+                FrontierCost exact(ctx.checker, ctx.problem.vehicle);
+                for (int i = 0; i < n && !any; ++i)
+                    any = exact.pathLength(s.position, top[i]->position).has_value();
+                if (!any)
+                    return PlanResult{};
+            }
+        }
+
+        std::vector<int> tour;
+        {
+            ScopedStage st(ctx.timer, "tsp");
+            if (n == 1)
+                tour = {0};
+            else
+            {
+                const tsp::Tour t = tsp::solveOpenPath(m, 0);
+                for (std::size_t k = 1; k < t.order.size(); ++k)
+                    tour.push_back(t.order[k] - 1);
+            }
+        }
+
+        tour_.clear();
+        for (int k : tour)
+            tour_.push_back(E[k].id);
+        Refined refined;
+        PlanResult r;
+        {
+            ScopedStage st(ctx.timer, "refine");
+            refined = refine(ctx, cost, tour);
+            const Viewpoint &g = refined.views.front();
+            target_ = E[refined.slots.front()].id;
+            r = PlanResult::makeGoal(g.position, g.yaw, target_);
+            Waypoints path;
+            if (cost.length(s.position, g.position, &path) < params_.unreachable)
+                r.path = std::move(path);
+            finishGoal(ctx, refined, r);
+            lastGoal_ = r.goal;
+        }
+
+        char line[256];
+        const auto &stg = ctx.timer.stages();
+        auto ms = [&](const char *k) {
+            auto it = stg.find(k);
+            return it == stg.end() ? 0.0 : it->second;
+        };
+        std::snprintf(line, sizeof line, "%.3f,%d,%zu,%zu,%zu,%zu,%.4f,%.4f,%.4f,%.4f,%.4f", s.time, n, sync.added,
+                      sync.removed, pairs, cost.searches(), ms("trigger"), ms("viewpoints"), ms("cost_matrix"),
+                      ms("tsp"), ms("refine"));
+        log_.emplace_back(line);
+        return r;
+    }
+
+    FuelPlanner::Refined FuelPlanner::refine(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &tour)
+    {
+        const VehicleState &s = ctx.state;
+        const auto &E = fis_.entries();
+        Refined out;
+        // The first tour clusters: at most refined_num, stopping after one beyond refined_radius.
+        for (int k : tour)
+        {
+            if ((int)out.slots.size() >= refinedNum_)
+                break;
+            out.slots.push_back((std::size_t)k);
+            if ((E[k].views.front().position - s.position).norm() > refinedRadius_ && out.slots.size() >= 2)
+                break;
+        }
+        // Layers: top viewpoints (gain > max_decay * best, far enough) of each cluster; the last
+        // layer is only its top viewpoint (FUEL), unless it is the only one.
+        std::vector<std::vector<const Viewpoint *>> layers;
+        for (std::size_t l = 0; l < out.slots.size(); ++l)
+        {
+            const auto &views = E[out.slots[l]].views;
+            std::vector<const Viewpoint *> L;
+            if (l + 1 == out.slots.size() && l > 0)
+                L.push_back(&views.front());
+            else
+            {
+                const double thresh = views.front().gain * maxDecay_;
+                for (int pass = 0; pass < 2 && L.empty(); ++pass)
+                    for (const auto &v : views)
+                    {
+                        if ((int)L.size() >= topViewNum_ || v.gain <= thresh)
+                            break;
+                        if (pass == 0 && (v.position - s.position).norm() < minDist_)
+                            continue;
+                        L.push_back(&v);
+                    }
+                if (L.empty())
+                    L.push_back(&views.front());
+            }
+            layers.push_back(std::move(L));
+        }
+        // Dijkstra on the layered DAG is a layer-by-layer relaxation.
+        const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+        std::vector<std::vector<double>> dist(layers.size());
+        std::vector<std::vector<int>> from(layers.size());
+        for (std::size_t l = 0; l < layers.size(); ++l)
+        {
+            dist[l].assign(layers[l].size(), std::numeric_limits<double>::infinity());
+            from[l].assign(layers[l].size(), -1);
+            for (std::size_t j = 0; j < layers[l].size(); ++j)
+            {
+                const Viewpoint &b = *layers[l][j];
+                if (l == 0)
+                {
+                    dist[0][j] = cost.full(s.position, s.velocity, s.yaw, b.position, b.yaw);
+                    continue;
+                }
+                for (std::size_t i = 0; i < layers[l - 1].size(); ++i)
+                {
+                    const Viewpoint &a = *layers[l - 1][i];
+                    const double d = dist[l - 1][i] + cost.full(a.position, zero, a.yaw, b.position, b.yaw);
+                    if (d < dist[l][j])
+                    {
+                        dist[l][j] = d;
+                        from[l][j] = (int)i;
+                    }
+                }
+            }
+        }
+        std::size_t last = layers.size() - 1;
+        int j = (int)(std::min_element(dist[last].begin(), dist[last].end()) - dist[last].begin());
+        out.views.assign(layers.size(), Viewpoint());
+        for (int l = (int)last; l >= 0; --l)
+        {
+            out.views[l] = *layers[l][j];
+            j = from[l][j];
+        }
+        return out;
+    }
+
+    void FuelPlanner::writeOutputs(const std::string &dir) const
+    {
+        writeFileAtomically(dir + "/" + getName() + "_iterations.csv", [&](std::ostream &os) {
+            os << "t,clusters,added,removed,pairs,astar,trigger_ms,viewpoints_ms,cost_matrix_ms,tsp_ms,refine_ms\n";
+            for (const auto &l : log_)
+                os << l << '\n';
+        });
+    }
+}  // namespace ompl_scope

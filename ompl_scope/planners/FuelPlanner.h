@@ -1,0 +1,130 @@
+/* ompl_scope: FUEL (Zhou et al., RA-L 2021) on the shared frontier stage. */
+#pragma once
+
+#include "ompl_scope/planners/ExplorationPlanner.h"
+#include "ompl_scope/planners/FuelFrontierInfo.h"
+
+#include <string>
+#include <vector>
+
+namespace ompl_scope
+{
+    /** \brief FUEL's hierarchical planner (baselines.md section 1): the frontier information
+        structure with incrementally updated pairwise costs (FuelFrontierInfo), an open ATSP tour
+        from the current state through every cluster's top viewpoint at every replan (the TSP
+        stage's solveOpenPath, i.e. a zero return column), then the local refinement: Dijkstra on
+        a layered graph over several viewpoints of the next tour clusters. The first refined
+        viewpoint is the goal. Triggers as FUEL's FSM: less than replan_before_end left, a cluster
+        lost covered_fraction of its cells, or periodic_replan elapsed; otherwise Keep.
+        Stages: trigger, viewpoints, cost_matrix, tsp, refine (the simulator adds trajectory). */
+    class FuelPlanner : public ExplorationPlanner
+    {
+    public:
+        /** \brief Planner on si, named name (FAEP derives from it). */
+        explicit FuelPlanner(const ompl::base::SpaceInformationPtr &si, const std::string &name = "fuel");
+        /** \brief One iteration. */
+        PlanResult plan(const PlanningContext &ctx) override;
+        /** \brief Clears the FIS and the target. */
+        void resetExploration() override;
+        /** \brief Writes fuel_iterations.csv (the full replans, per stage). */
+        void writeOutputs(const std::string &dir) const override;
+
+        /** \brief Cluster ids of the last global tour, in visiting order. */
+        const std::vector<int> &lastTour() const { return tour_; }
+
+        /** \brief Heading-change weight of the first leg (s/rad). */
+        void setDirectionWeight(double w) { params_.w_dir = w; }
+        /** \brief Heading-change weight of the first leg (s/rad). */
+        double getDirectionWeight() const { return params_.w_dir; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
+        void setMinCandidateDistance(double d) { minDist_ = d; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
+        double getMinCandidateDistance() const { return minDist_; }
+        /** \brief Most clusters in the local refinement. */
+        void setRefinedNum(int n) { refinedNum_ = n; }
+        /** \brief Most clusters in the local refinement. */
+        int getRefinedNum() const { return refinedNum_; }
+        /** \brief Refinement stops after a cluster farther than this (once 2 are in) (m). */
+        void setRefinedRadius(double r) { refinedRadius_ = r; }
+        /** \brief Refinement radius (m). */
+        double getRefinedRadius() const { return refinedRadius_; }
+        /** \brief Most viewpoints per refined cluster. */
+        void setTopViewNum(int n) { topViewNum_ = n; }
+        /** \brief Most viewpoints per refined cluster. */
+        int getTopViewNum() const { return topViewNum_; }
+        /** \brief Refined viewpoints keep a gain above this fraction of the best. */
+        void setMaxDecay(double d) { maxDecay_ = d; }
+        /** \brief Refined viewpoints' gain fraction. */
+        double getMaxDecay() const { return maxDecay_; }
+        /** \brief Periodic replan (s). */
+        void setPeriodicReplan(double s) { periodic_ = s; }
+        /** \brief Periodic replan (s). */
+        double getPeriodicReplan() const { return periodic_; }
+        /** \brief Fraction of a cluster's cells whose loss triggers a replan. */
+        void setCoveredFraction(double f) { coveredFraction_ = f; }
+        /** \brief Covered fraction. */
+        double getCoveredFraction() const { return coveredFraction_; }
+        /** \brief A* lattice step (m). */
+        void setAstarStep(double s) { params_.astar_step = s; }
+        /** \brief A* lattice step (m). */
+        double getAstarStep() const { return params_.astar_step; }
+        /** \brief A* expansion bound. */
+        void setAstarExpansions(int n) { params_.astar_expansions = (std::size_t)n; }
+        /** \brief A* expansion bound. */
+        int getAstarExpansions() const { return (int)params_.astar_expansions; }
+        /** \brief A* heuristic weight. */
+        void setAstarWeight(double w) { params_.astar_weight = w; }
+        /** \brief A* heuristic weight. */
+        double getAstarWeight() const { return params_.astar_weight; }
+        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit. */
+        void setCostYawRate(double y) { costYawRate_ = y; }
+        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit. */
+        double getCostYawRate() const { return costYawRate_; }
+
+    protected:
+        /** \brief The layered-graph result: the chosen viewpoint per refined cluster. */
+        struct Refined
+        {
+            /** \brief FIS slots of the refined clusters, in tour order. */
+            std::vector<std::size_t> slots;
+            /** \brief Chosen viewpoint per slot. */
+            std::vector<Viewpoint> views;
+        };
+        /** \brief Extra cost of the first leg to e's viewpoint vp (FAEP's terms; FUEL: 0). */
+        virtual double firstLegExtra(const PlanningContext & /*ctx*/, const FuelFrontierInfo::Entry & /*e*/,
+                                     const Viewpoint & /*vp*/, double /*L*/)
+        {
+            return 0.0;
+        }
+        /** \brief Last chance to change the goal from the refined tour (FAEP's two-stage yaw). */
+        virtual void finishGoal(const PlanningContext & /*ctx*/, const Refined & /*refined*/, PlanResult & /*r*/) {}
+        /** \brief True when a full replan is due (FUEL's FSM triggers). */
+        bool replanDue(const PlanningContext &ctx) const;
+        /** \brief The full pipeline (viewpoints, cost matrix, TSP, refinement). */
+        PlanResult replan(const PlanningContext &ctx);
+
+        /** \brief Cost settings (v and yd are set from the problem at each replan). */
+        FuelCostParams params_;
+        /** \brief The FIS. */
+        FuelFrontierInfo fis_;
+        /** \brief Id of the cluster targeted, -1 when none. */
+        int target_{-1};
+        /** \brief Last goal issued. */
+        Eigen::Vector3d lastGoal_{0, 0, 0};
+        /** \brief Simulated time of the last full replan. */
+        double lastReplan_{-1e9};
+
+    private:
+        Refined refine(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &tour);
+        double minDist_{0.75};
+        int refinedNum_{7};
+        double refinedRadius_{5.0};
+        int topViewNum_{15};
+        double maxDecay_{0.8};
+        double periodic_{1.5};
+        double coveredFraction_{0.2};
+        double costYawRate_{0.0};
+        std::vector<int> tour_;
+        std::vector<std::string> log_;
+    };
+}  // namespace ompl_scope
