@@ -1,0 +1,251 @@
+#include "ompl_scope/planners/ScopePlanner.h"
+
+#include "ompl_scope/collision/StateSpace.h"
+
+#include <ompl/base/PlannerData.h>
+
+#include <algorithm>
+#include <cmath>
+#include <fstream>
+
+namespace ob = ompl::base;
+
+namespace ompl_scope
+{
+    ScopePlanner::ScopePlanner(const ob::SpaceInformationPtr &si) : ExplorationPlanner(si, "scope")
+    {
+        // The paper's proximal planner runs at high rate: replan often, keep the goal stable.
+        replanPeriod_ = 0.25;
+        declareParam<int>("downsample", this, &ScopePlanner::setDownsample, &ScopePlanner::getDownsample, "1:1:6");
+        declareParam<double>("d_thr", this, &ScopePlanner::setDThr, &ScopePlanner::getDThr, "0.2:0.1:5.0");
+        declareParam<double>("d_conn", this, &ScopePlanner::setDConn, &ScopePlanner::getDConn, "0.5:0.1:10.0");
+        declareParam<double>("theta_thr", this, &ScopePlanner::setThetaThr, &ScopePlanner::getThetaThr, "0.0:1.0:90.0");
+        declareParam<double>("min_clearance", this, &ScopePlanner::setMinClearance, &ScopePlanner::getMinClearance,
+                             "0.1:0.05:2.0");
+        declareParam<double>("d_init", this, &ScopePlanner::setDInit, &ScopePlanner::getDInit, "0.1:0.1:5.0");
+        declareParam<double>("d_max", this, &ScopePlanner::setDMax, &ScopePlanner::getDMax, "0.5:0.5:20.0");
+        declareParam<double>("d_prox", this, &ScopePlanner::setDProx, &ScopePlanner::getDProx, "0.5:0.5:30.0");
+        declareParam<int>("n_thr", this, &ScopePlanner::setNThr, &ScopePlanner::getNThr, "1:1:64");
+        declareParam<int>("t_size", this, &ScopePlanner::setTSize, &ScopePlanner::getTSize, "1:1:100");
+        declareParam<double>("alpha", this, &ScopePlanner::setAlpha, &ScopePlanner::getAlpha, "0.0:0.05:10.0");
+        declareParam<double>("beta", this, &ScopePlanner::setBeta, &ScopePlanner::getBeta, "0.0:0.01:10.0");
+        declareParam<double>("iso_threshold", this, &ScopePlanner::setIsoThreshold, &ScopePlanner::getIsoThreshold,
+                             "0.0:0.05:1.0");
+        declareParam<int>("k", this, &ScopePlanner::setK, &ScopePlanner::getK, "1:1:20");
+        declareParam<double>("start_range", this, &ScopePlanner::setStartRange, &ScopePlanner::getStartRange,
+                             "0.5:0.5:20.0");
+        declareParam<double>("assign_range", this, &ScopePlanner::setAssignRange, &ScopePlanner::getAssignRange,
+                             "0.5:0.5:20.0");
+        declareParam<double>("switch_margin", this, &ScopePlanner::setSwitchMargin, &ScopePlanner::getSwitchMargin,
+                             "0.0:0.05:0.9");
+        declareParam<double>("min_goal_distance", this, &ScopePlanner::setMinGoalDistance,
+                             &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
+        declareParam<bool>("use_pir", this, &ScopePlanner::setUsePir, &ScopePlanner::getUsePir, "0,1");
+        declareParam<bool>("use_rsp", this, &ScopePlanner::setUseRsp, &ScopePlanner::getUseRsp, "0,1");
+        declareParam<bool>("use_pp", this, &ScopePlanner::setUsePp, &ScopePlanner::getUsePp, "0,1");
+        declareParam<std::string>("graph", this, &ScopePlanner::setGraph, &ScopePlanner::getGraph, "skeleton,gvd");
+    }
+
+    ScopePlanner::~ScopePlanner() = default;
+
+    void ScopePlanner::setGraph(std::string g)
+    {
+        if (g != "skeleton" && g != "gvd")
+            throw ompl::Exception("scope", "graph must be 'skeleton' or 'gvd', not '" + g + "'");
+        sk_.gvd = g == "gvd";
+    }
+
+    void ScopePlanner::resetExploration()
+    {
+        graph_.reset();
+        assign_.reset();
+        source_.reset();
+        esdf_ = nullptr;
+        regions_ = RegionResult();
+        probeCache_.clear();
+        rspTarget_ = -1;
+        rspRuns_ = 0;
+        haveGoal_ = false;
+    }
+
+    void ScopePlanner::ensureGraph(const PlanningContext &ctx)
+    {
+        if (graph_ && esdf_ == ctx.esdf)
+            return;
+        esdf_ = ctx.esdf;
+        source_ = std::make_unique<EsdfDistanceSource>(*ctx.esdf, ctx.map.geometry());
+        SkeletonConfig c = sk_;
+        // Nodes where the vehicle may fly: inside the task box's heights.
+        c.z_min = ctx.problem.task_box.min.z();
+        c.z_max = ctx.problem.task_box.max.z();
+        c.min_clearance = std::max(c.min_clearance, ctx.problem.vehicle.radius + ctx.map.geometry().res);
+        const MapValidityChecker *checker = &ctx.checker;
+        graph_ = std::make_unique<SkeletonGraph>(
+            *source_, [checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker->segmentFreeInGrid(a, b); },
+            c);
+        assign_ = std::make_unique<FrontierAssignment>(ctx.map, assignRange_);
+        probeCache_.clear();
+    }
+
+    void ScopePlanner::updateRegions(const PlanningContext &ctx, const std::vector<int> &activated)
+    {
+        const GridGeometry &g = ctx.map.geometry();
+        Box3 changed{g.center(ctx.changes.box.min), g.center(ctx.changes.box.max)};
+        const double reach = reg_.probe.d_init + reg_.probe.D_max + g.res;
+        std::vector<RegionInput> in;
+        std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> cache;
+        for (int id : activated)
+        {
+            RegionInput r;
+            r.node = id;
+            r.centroid = assign_->nodes()[id].centroid();
+            auto it = probeCache_.find(id);
+            const Eigen::Vector3d lo = r.centroid - Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
+            const Eigen::Vector3d hi = r.centroid + Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
+            const bool touched = !ctx.changes.box.empty() && (hi.array() >= changed.min.array()).all() &&
+                                 (lo.array() <= changed.max.array()).all();
+            // Probes only change when the map in their reach or their origin changed.
+            if (it != probeCache_.end() && !touched && (it->second.first - r.centroid).norm() < 1e-6)
+                r.probes = it->second.second;
+            else
+                r.probes = castProbes(ctx.map, ctx.problem.task_box, r.centroid, reg_.probe);
+            cache[id] = {r.centroid, r.probes};
+            in.push_back(std::move(r));
+        }
+        probeCache_ = std::move(cache);
+        // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source).
+        std::map<int, GraphSearch> searches;
+        auto dskel = [&](int a, int b) {
+            auto it = searches.find(a);
+            if (it == searches.end())
+                it = searches.emplace(a, graph_->search({{a, 0.0}}, reg_.D_prox)).first;
+            return it->second.dist[b];
+        };
+        regions_ = analyzeRegions(in, dskel, reg_);
+    }
+
+    PlanResult ScopePlanner::plan(const PlanningContext &ctx)
+    {
+        if (ctx.esdf == nullptr)
+            throw ompl::Exception("scope", "needs the ESDF (needsEsdf() is true but the context has none)");
+        std::vector<int> activated;
+        {
+            ScopedStage st(ctx.timer, "skeleton");
+            ensureGraph(ctx);
+            if (sk_.gvd)
+                graph_->rebuild();  // "w/o SG": the Voronoi graph is rebuilt over the whole map
+            else if (!ctx.changes.box.empty())
+            {
+                // The ESDF changes up to its saturation distance beyond the changed cells.
+                const int m = (int)std::ceil(ctx.esdf->maxDistance() / ctx.map.geometry().res) + 1;
+                graph_->update(ctx.changes.box.inflated(Cell::Constant(m)).clipped(ctx.map.geometry()));
+            }
+            assign_->update(*graph_, ctx.frontier);
+            for (int id : assign_->activatedIds())
+            {
+                Candidate c;
+                if (bestViewpoint(ctx, id, c))
+                    activated.push_back(id);
+            }
+        }
+        {
+            ScopedStage st(ctx.timer, "regions");
+            updateRegions(ctx, activated);
+        }
+        if (activated.empty())
+            return fallback(ctx);
+
+        GraphSearch gs;
+        std::vector<int> hops;
+        Candidate best;
+        bool found = false;
+        {
+            ScopedStage st(ctx.timer, "pp");
+            // k nearest nodes within sensing range that the vehicle sees are the start points.
+            const Eigen::Vector3d p = ctx.checker.snapToCell(ctx.state.position);
+            std::vector<std::pair<int, double>> sources;
+            std::vector<int> startIds;
+            const std::vector<int> near = graph_->within(p, startRange_);
+            for (int id : near)
+            {
+                if ((int)sources.size() >= kStart_)
+                    break;
+                if (ctx.checker.segmentFreeInGrid(p, graph_->nodes()[id].position))
+                {
+                    sources.emplace_back(id, (graph_->nodes()[id].position - p).norm());
+                    startIds.push_back(id);
+                }
+            }
+            if (sources.empty() && !near.empty())
+            {
+                sources.emplace_back(near.front(), (graph_->nodes()[near.front()].position - p).norm());
+                startIds.push_back(near.front());
+            }
+            if (sources.empty())
+            {
+                const std::vector<int> far = graph_->within(p, 4.0 * startRange_);
+                if (far.empty())
+                    return fallback(ctx);
+                sources.emplace_back(far.front(), (graph_->nodes()[far.front()].position - p).norm());
+                startIds.push_back(far.front());
+            }
+            gs = graph_->search(sources);
+            hops = graph_->hopsFrom(startIds, 3);
+            if (usePp_)
+                found = proximal(ctx, gs, hops, activated, best);
+        }
+        if (found)
+            rspTarget_ = -1;
+        else if (usePp_ && useRsp_ && rspTarget_ >= 0 && rspTarget_ < (int)gs.dist.size() &&
+                 gs.dist[rspTarget_] < SkeletonGraph::kInf && bestViewpoint(ctx, rspTarget_, best))
+            found = true;  // on demand: the region-sequence target stands until it is explored
+        if (!found)
+        {
+            ScopedStage st(ctx.timer, "rsp");
+            found = regionSequence(ctx, gs, activated, best);
+        }
+        if (!found)
+            return fallback(ctx);
+        return emit(ctx, gs, best, activated);
+    }
+
+    void ScopePlanner::writeOutputs(const std::string &dir) const
+    {
+        if (!graph_)
+            return;
+        std::ofstream out(dir + "/skeleton.graphml");
+        std::vector<int> act(graph_->nodes().size(), 0), reg(graph_->nodes().size(), -1);
+        for (int id = 0; id < (int)act.size(); ++id)
+            act[id] = assign_ && assign_->activated(id) ? 1 : 0;
+        for (const auto &kv : regions_.regionOf)
+            if (kv.first < (int)reg.size())
+                reg[kv.first] = kv.second;
+        graph_->writeGraphML(out, act, reg);
+    }
+
+    void ScopePlanner::getPlannerData(ob::PlannerData &data) const
+    {
+        ob::Planner::getPlannerData(data);
+        if (!graph_)
+            return;
+        std::vector<ob::State *> states;
+        std::map<int, unsigned int> vid;
+        for (int id = 0; id < (int)graph_->nodes().size(); ++id)
+        {
+            const SkeletonNode &n = graph_->nodes()[id];
+            if (!n.alive)
+                continue;
+            states.push_back(si_->allocState());
+            setState(states.back(), n.position, 0.0);
+            auto r = regions_.regionOf.find(id);
+            vid[id] = data.addVertex(ob::PlannerDataVertex(states.back(), r == regions_.regionOf.end() ? 0 : r->second + 1));
+        }
+        for (const auto &kv : vid)
+            for (int j : graph_->nodes()[kv.first].adj)
+                data.addEdge(kv.second, vid.at(j), ob::PlannerDataEdge(),
+                             ob::Cost((graph_->nodes()[kv.first].position - graph_->nodes()[j].position).norm()));
+        data.decoupleFromPlanner();
+        for (ob::State *s : states)
+            si_->freeState(s);
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,145 @@
+/* ompl_scope: SCOPE (skeleton graph, implicit unknown-region analysis, proximal planner,
+   on-demand region-sequence planner). */
+#pragma once
+
+#include "ompl_scope/planners/ExplorationPlanner.h"
+#include "ompl_scope/regions/RegionAnalysis.h"
+#include "ompl_scope/skeleton/FrontierAssignment.h"
+#include "ompl_scope/skeleton/SkeletonGraph.h"
+
+#include <map>
+#include <memory>
+#include <string>
+
+namespace ompl_scope
+{
+    /** \brief t_init of the paper: time to turn velocity v onto the unit direction d0 at v_max, a_max. */
+    double scopeInitTime(const Eigen::Vector3d &v, const Eigen::Vector3d &d0, double vMax, double aMax);
+
+    /** \brief C_pos = L / v_max + t_init + sum_i t_vel,i + dz / v_z,max along polyline path (path[0]
+        is the vehicle), with v0 its velocity; t_vel,i is t_init at turning point i for a vehicle
+        arriving at v_max along the previous segment; dz sums |height changes|. */
+    double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
+                             double aMax, double vzMax);
+
+    /** \brief SCOPE (see ScopePlanner.md for parameters and their defaults). Each iteration: the
+        skeleton graph is updated inside the AABB of the map change (inflated by the ESDF range), the
+        frontier is assigned to nodes, the activated nodes are probed and clustered into regions;
+        then the proximal planner picks the cheapest activated node within 2 hops of the start
+        nodes (isolated regions first), or, only when it finds none, the region-sequence planner
+        solves an open TSP over the regions and targets the first one. */
+    class ScopePlanner : public ExplorationPlanner
+    {
+    public:
+        /** \brief Planner on si. */
+        explicit ScopePlanner(const ompl::base::SpaceInformationPtr &si);
+        ~ScopePlanner() override;
+
+        /** \brief One iteration. */
+        PlanResult plan(const PlanningContext &ctx) override;
+        /** \brief Drops the graph, assignment, regions and targets. */
+        void resetExploration() override;
+        /** \brief SCOPE reads the ESDF. */
+        bool needsEsdf() const override { return true; }
+        /** \brief Writes skeleton.graphml. */
+        void writeOutputs(const std::string &dir) const override;
+        /** \brief The skeleton graph (both directions per edge, weights = lengths; tag = region + 1). */
+        void getPlannerData(ompl::base::PlannerData &data) const override;
+
+        /** \brief The graph of the current run (nullptr before the first iteration). */
+        const SkeletonGraph *graph() const { return graph_.get(); }
+        /** \brief Regions of the last iteration. */
+        const RegionResult &regions() const { return regions_; }
+        /** \brief Times the region-sequence planner ran in this run. */
+        int rspRuns() const { return rspRuns_; }
+
+        // Parameters (declared with declareParam; see ScopePlanner.md).
+        void setDownsample(int n) { sk_.downsample = n; }
+        int getDownsample() const { return sk_.downsample; }
+        void setDThr(double v) { sk_.d_thr = v; }
+        double getDThr() const { return sk_.d_thr; }
+        void setDConn(double v) { sk_.d_conn = v; }
+        double getDConn() const { return sk_.d_conn; }
+        void setThetaThr(double v) { sk_.theta_thr_deg = v; }
+        double getThetaThr() const { return sk_.theta_thr_deg; }
+        void setMinClearance(double v) { sk_.min_clearance = v; }
+        double getMinClearance() const { return sk_.min_clearance; }
+        void setDInit(double v) { reg_.probe.d_init = v; }
+        double getDInit() const { return reg_.probe.d_init; }
+        void setDMax(double v) { reg_.probe.D_max = v; }
+        double getDMax() const { return reg_.probe.D_max; }
+        void setDProx(double v) { reg_.D_prox = v; }
+        double getDProx() const { return reg_.D_prox; }
+        void setNThr(int v) { reg_.N_thr = v; }
+        int getNThr() const { return reg_.N_thr; }
+        void setTSize(int v) { reg_.T_size = v; }
+        int getTSize() const { return reg_.T_size; }
+        void setAlpha(double v) { reg_.alpha = v; }
+        double getAlpha() const { return reg_.alpha; }
+        void setBeta(double v) { reg_.beta = v; }
+        double getBeta() const { return reg_.beta; }
+        void setIsoThreshold(double v) { isoThr_ = v; }
+        double getIsoThreshold() const { return isoThr_; }
+        void setK(int v) { kStart_ = v; }
+        int getK() const { return kStart_; }
+        void setStartRange(double v) { startRange_ = v; }
+        double getStartRange() const { return startRange_; }
+        void setAssignRange(double v) { assignRange_ = v; }
+        double getAssignRange() const { return assignRange_; }
+        void setSwitchMargin(double v) { switchMargin_ = v; }
+        double getSwitchMargin() const { return switchMargin_; }
+        void setMinGoalDistance(double v) { minGoalDist_ = v; }
+        double getMinGoalDistance() const { return minGoalDist_; }
+        void setUsePir(bool v) { usePir_ = v; }
+        bool getUsePir() const { return usePir_; }
+        void setUseRsp(bool v) { useRsp_ = v; }
+        bool getUseRsp() const { return useRsp_; }
+        void setUsePp(bool v) { usePp_ = v; }
+        bool getUsePp() const { return usePp_; }
+        void setGraph(std::string g);
+        std::string getGraph() const { return sk_.gvd ? "gvd" : "skeleton"; }
+
+    private:
+        struct Candidate
+        {
+            int node{-1};
+            const FrontierCluster *cluster{nullptr};
+            const Viewpoint *vp{nullptr};
+            double cost{0.0};
+        };
+        void ensureGraph(const PlanningContext &ctx);
+        void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);
+        bool bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const;
+        std::vector<Eigen::Vector3d> nodePath(const GraphSearch &gs, int node) const;
+        bool proximal(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &hops,
+                      const std::vector<int> &activated, Candidate &out);
+        bool regionSequence(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &activated,
+                            Candidate &out);
+        double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
+        PlanResult fallback(const PlanningContext &ctx);
+        PlanResult emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
+                        const std::vector<int> &activated);
+
+        SkeletonConfig sk_;
+        RegionConfig reg_;
+        double isoThr_{0.55};
+        int kStart_{3};
+        double startRange_{5.0};
+        double assignRange_{5.0};
+        double switchMargin_{0.25};
+        double minGoalDist_{0.75};
+        bool usePir_{true}, useRsp_{true}, usePp_{true};
+
+        const Esdf *esdf_{nullptr};
+        std::unique_ptr<DistanceSource> source_;
+        std::unique_ptr<SkeletonGraph> graph_;
+        std::unique_ptr<FrontierAssignment> assign_;
+        RegionResult regions_;
+        std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> probeCache_;
+        int rspTarget_{-1};
+        int rspRuns_{0};
+        bool haveGoal_{false};
+        Eigen::Vector3d goal_{0, 0, 0};
+        double goalYaw_{0.0};
+    };
+}  // namespace ompl_scope

@@ -1,0 +1,163 @@
+// SCOPE's proximal planner (paper III-C): start nodes, candidates within 2 hops, C_pos, PIR,
+// secondary targets for the yaw.
+#include "ompl_scope/planners/ScopePlanner.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ompl_scope
+{
+    double scopeInitTime(const Eigen::Vector3d &v, const Eigen::Vector3d &d0, double vMax, double aMax)
+    {
+        const double vc = v.dot(d0);
+        const double a = std::abs(vc);
+        double t = (vMax - a) * (vMax - a) / (2.0 * vMax * aMax);
+        if (vc < 0)
+            t += 2.0 * a / aMax;
+        return t;
+    }
+
+    double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
+                             double aMax, double vzMax)
+    {
+        double L = 0.0, dz = 0.0, turns = 0.0, tInit = 0.0;
+        Eigen::Vector3d prevDir = Eigen::Vector3d::Zero();
+        bool first = true;
+        for (std::size_t i = 1; i < path.size(); ++i)
+        {
+            const Eigen::Vector3d seg = path[i] - path[i - 1];
+            const double len = seg.norm();
+            if (len < 1e-9)
+                continue;
+            const Eigen::Vector3d d = seg / len;
+            L += len;
+            dz += std::abs(seg.z());
+            if (first)
+                tInit = scopeInitTime(v0, d, vMax, aMax);
+            else
+                turns += scopeInitTime(prevDir * vMax, d, vMax, aMax);
+            prevDir = d;
+            first = false;
+        }
+        return L / vMax + tInit + turns + dz / vzMax;
+    }
+
+    bool ScopePlanner::bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const
+    {
+        // The node's most informative viewpoint over the clusters it owns.
+        c.node = node;
+        c.vp = nullptr;
+        for (const auto &cl : assign_->nodes()[node].clusters)
+        {
+            const FrontierCluster *f = ctx.frontier.find(cl.first);
+            if (f == nullptr)
+                continue;
+            for (const Viewpoint &vp : f->viewpoints)
+            {
+                if (ctx.blacklist.contains(vp.position) || (vp.position - ctx.state.position).norm() < minGoalDist_)
+                    continue;
+                if (c.vp == nullptr || vp.gain > c.vp->gain)
+                {
+                    c.vp = &vp;
+                    c.cluster = f;
+                }
+                break;
+            }
+        }
+        return c.vp != nullptr;
+    }
+
+    std::vector<Eigen::Vector3d> ScopePlanner::nodePath(const GraphSearch &gs, int node) const
+    {
+        std::vector<Eigen::Vector3d> out;
+        for (int id : gs.pathTo(node))
+            out.push_back(graph_->nodes()[id].position);
+        return out;
+    }
+
+    bool ScopePlanner::proximal(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &hops,
+                                const std::vector<int> &activated, Candidate &out)
+    {
+        const VehicleLimits &lim = ctx.problem.vehicle;
+        const Eigen::Vector3d p = ctx.state.position;
+        std::vector<Candidate> cands;
+        for (int id : activated)
+        {
+            if (hops[id] < 0 || hops[id] >= 3)  // h_skel < 3
+                continue;
+            Candidate c;
+            if (!bestViewpoint(ctx, id, c))
+                continue;
+            std::vector<Eigen::Vector3d> path{p};
+            for (const auto &q : nodePath(gs, id))
+                path.push_back(q);
+            path.push_back(c.vp->position);
+            c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
+            // Stay on the current goal unless another is better by the margin (no oscillation).
+            if (haveGoal_ && (c.vp->position - goal_).norm() < 1.0)
+                c.cost *= 1.0 - switchMargin_;
+            cands.push_back(c);
+        }
+        if (cands.empty())
+            return false;
+        if (usePir_)
+        {
+            // Isolated regions first: finish them now rather than come back later.
+            std::vector<Candidate> iso;
+            for (const auto &c : cands)
+            {
+                auto r = regions_.regionOf.find(c.node);
+                if (r != regions_.regionOf.end() && regions_.regions[r->second].s_iso > isoThr_)
+                    iso.push_back(c);
+            }
+            if (!iso.empty())
+                cands.swap(iso);
+        }
+        out = *std::min_element(cands.begin(), cands.end(),
+                                [](const Candidate &a, const Candidate &b) { return a.cost < b.cost; });
+        return true;
+    }
+
+    double ScopePlanner::refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const
+    {
+        // Secondary targets (activated nodes within one hop of the primary) turn the heading
+        // towards where exploration goes next, if the primary frontier stays in view.
+        std::vector<Eigen::Vector3d> pts = c.cluster->samples;
+        bool any = false;
+        for (int nb : graph_->nodes()[c.node].adj)
+            if (std::binary_search(activated.begin(), activated.end(), nb))
+            {
+                const NodeFrontier &nf = assign_->nodes()[nb];
+                for (int k = 0; k < std::min(nf.count, 8); ++k)
+                    pts.push_back(nf.centroid());
+                any = true;
+            }
+        if (!any)
+            return c.vp->yaw;
+        const double yaw = FrontierManager::facingYaw(c.vp->position, pts);
+        const int g0 = ctx.frontier.visibleCount(c.vp->position, c.vp->yaw, c.cluster->samples);
+        const int g1 = ctx.frontier.visibleCount(c.vp->position, yaw, c.cluster->samples);
+        return g1 >= 0.8 * g0 ? yaw : c.vp->yaw;
+    }
+
+    PlanResult ScopePlanner::emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
+                                  const std::vector<int> &activated)
+    {
+        const double yaw = refineYaw(ctx, c, activated);
+        double dyaw = std::abs(std::remainder(yaw - goalYaw_, 2.0 * M_PI));
+        if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
+            return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, c.node};
+        PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
+        // Path hint along the skeleton; leading nodes the vehicle already sees are skipped.
+        std::vector<Eigen::Vector3d> nodes = nodePath(gs, c.node);
+        const Eigen::Vector3d p = ctx.checker.snapToCell(ctx.state.position);
+        std::size_t skip = 0;
+        while (skip + 1 < nodes.size() && skip < 3 && ctx.checker.segmentFreeInGrid(p, nodes[skip + 1]))
+            ++skip;
+        r.path.assign(nodes.begin() + skip, nodes.end());
+        haveGoal_ = true;
+        goal_ = c.vp->position;
+        goalYaw_ = yaw;
+        return r;
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,164 @@
+#include "ompl_scope/regions/RegionAnalysis.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace ompl_scope
+{
+    UnionFind::UnionFind(int n) : parent_(n), size_(n, 1)
+    {
+        for (int i = 0; i < n; ++i)
+            parent_[i] = i;
+    }
+
+    int UnionFind::find(int x)
+    {
+        while (parent_[x] != x)
+        {
+            parent_[x] = parent_[parent_[x]];
+            x = parent_[x];
+        }
+        return x;
+    }
+
+    void UnionFind::unite(int a, int b)
+    {
+        a = find(a);
+        b = find(b);
+        if (a == b)
+            return;
+        if (size_[a] < size_[b])
+            std::swap(a, b);
+        parent_[b] = a;
+        size_[a] += size_[b];
+    }
+
+    std::vector<int> kMeans(const std::vector<Eigen::Vector3d> &points, int k, int iterations)
+    {
+        const int n = (int)points.size();
+        k = std::max(1, std::min(k, n));
+        std::vector<int> label(n, 0);
+        if (n == 0)
+            return label;
+        std::vector<Eigen::Vector3d> centres{points[0]};
+        std::vector<double> dmin(n, std::numeric_limits<double>::infinity());
+        while ((int)centres.size() < k)
+        {
+            int far = 0;
+            for (int i = 0; i < n; ++i)
+            {
+                dmin[i] = std::min(dmin[i], (points[i] - centres.back()).squaredNorm());
+                if (dmin[i] > dmin[far])
+                    far = i;
+            }
+            centres.push_back(points[far]);
+        }
+        for (int it = 0; it < iterations; ++it)
+        {
+            bool changed = false;
+            for (int i = 0; i < n; ++i)
+            {
+                int best = 0;
+                for (int c = 1; c < k; ++c)
+                    if ((points[i] - centres[c]).squaredNorm() < (points[i] - centres[best]).squaredNorm())
+                        best = c;
+                changed |= best != label[i] || it == 0;
+                label[i] = best;
+            }
+            if (!changed)
+                break;
+            std::vector<Eigen::Vector3d> sum(k, Eigen::Vector3d::Zero());
+            std::vector<int> cnt(k, 0);
+            for (int i = 0; i < n; ++i)
+            {
+                sum[label[i]] += points[i];
+                ++cnt[label[i]];
+            }
+            for (int c = 0; c < k; ++c)
+                if (cnt[c] > 0)
+                    centres[c] = sum[c] / cnt[c];
+        }
+        return label;
+    }
+
+    RegionResult analyzeRegions(const std::vector<RegionInput> &in, const std::function<double(int, int)> &dskel,
+                                const RegionConfig &config)
+    {
+        const int n = (int)in.size();
+        RegionResult res;
+        // C_ij for every pair whose probes can meet.
+        const double reach = 2.0 * (config.probe.d_init + config.probe.D_max);
+        std::vector<std::vector<std::pair<int, int>>> inter(n);  // (j, C_ij), C_ij > 0
+        UnionFind uf(n);
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j)
+            {
+                if ((in[i].centroid - in[j].centroid).head<2>().norm() > reach)
+                    continue;
+                const int c = countIntersections(in[i].probes, in[j].probes);
+                if (c == 0)
+                    continue;
+                inter[i].emplace_back(j, c);
+                inter[j].emplace_back(i, c);
+                if (c >= config.N_thr && dskel(in[i].node, in[j].node) < config.D_prox)
+                    uf.unite(i, j);
+            }
+        // Regions: union-find roots, then k-means splits of the large ones.
+        std::map<int, std::vector<int>> byRoot;
+        for (int i = 0; i < n; ++i)
+            byRoot[uf.find(i)].push_back(i);
+        std::vector<std::vector<int>> groups;
+        for (auto &kv : byRoot)
+        {
+            if ((int)kv.second.size() <= config.T_size)
+            {
+                groups.push_back(kv.second);
+                continue;
+            }
+            std::vector<Eigen::Vector3d> pts;
+            for (int i : kv.second)
+                pts.push_back(in[i].centroid);
+            const int k = (int)std::ceil((double)kv.second.size() / std::max(1, config.T_size));
+            const std::vector<int> lab = kMeans(pts, k);
+            std::vector<std::vector<int>> parts(k);
+            for (std::size_t q = 0; q < lab.size(); ++q)
+                parts[lab[q]].push_back(kv.second[q]);
+            for (auto &p : parts)
+                if (!p.empty())
+                    groups.push_back(p);
+        }
+        std::vector<int> regionOfIdx(n, -1);
+        for (std::size_t r = 0; r < groups.size(); ++r)
+            for (int i : groups[r])
+                regionOfIdx[i] = (int)r;
+        for (std::size_t r = 0; r < groups.size(); ++r)
+        {
+            Region reg;
+            double dsum[8] = {0}, dcnt[8] = {0};
+            for (int i : groups[r])
+            {
+                reg.nodes.push_back(in[i].node);
+                res.regionOf[in[i].node] = (int)r;
+                for (const auto &e : inter[i])
+                    if (regionOfIdx[e.first] != (int)r)
+                        ++reg.n_ext;
+                for (const Probe &p : in[i].probes)
+                    if (p.valid)
+                    {
+                        dsum[p.dir] += p.depth;
+                        dcnt[p.dir] += 1;
+                    }
+            }
+            std::sort(reg.nodes.begin(), reg.nodes.end());
+            double sq = 0;
+            for (int k = 0; k < 8; ++k)
+                if (dcnt[k] > 0)
+                    sq += (dsum[k] / dcnt[k]) * (dsum[k] / dcnt[k]);
+            reg.d_avg = std::sqrt(sq);
+            reg.s_iso = isolationScore(config.alpha, config.beta, reg.n_ext, reg.d_avg);
+            res.regions.push_back(reg);
+        }
+        return res;
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,120 @@
+#include "ompl_scope/skeleton/FrontierAssignment.h"
+
+#include "ompl_scope/world/Raycast.h"
+
+#include <algorithm>
+#include <unordered_set>
+
+namespace ompl_scope
+{
+    bool FrontierAssignment::sees(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+    {
+        const GridGeometry &g = map_.geometry();
+        const std::size_t last = g.index(g.cellOf(b).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones()));
+        return traverseGrid(g, a, b, [&](std::size_t i, const Cell &) {
+            return i == last || map_.state(i) == Voxel::Free;
+        });
+    }
+
+    void FrontierAssignment::assign(const SkeletonGraph &graph, const FrontierCluster &c, Entry &e) const
+    {
+        e.mean = c.mean;
+        e.node.assign(c.samples.size(), -1);
+        // Nodes near the cluster once; each sample takes the nearest one that sees it.
+        const double ext = (map_.geometry().center(c.box.max) - map_.geometry().center(c.box.min)).norm() * 0.5;
+        const std::vector<int> near = graph.within(c.mean, 2.0 * range_ + ext);
+        std::vector<std::pair<double, int>> order;
+        for (std::size_t s = 0; s < c.samples.size(); ++s)
+        {
+            const Eigen::Vector3d &p = c.samples[s];
+            order.clear();
+            for (int id : near)
+            {
+                const double d = (graph.nodes()[id].position - p).norm();
+                if (d <= 2.0 * range_)
+                    order.emplace_back(d, id);
+            }
+            std::sort(order.begin(), order.end());
+            for (const auto &o : order)
+            {
+                if (o.first > range_)
+                    break;
+                if (sees(graph.nodes()[o.second].position, p))
+                {
+                    e.node[s] = o.second;
+                    break;
+                }
+            }
+            if (e.node[s] < 0 && !order.empty())
+                e.node[s] = order.front().second;
+        }
+    }
+
+    int FrontierAssignment::update(const SkeletonGraph &graph, const FrontierManager &frontier)
+    {
+        std::unordered_set<int> live;
+        int recomputed = 0;
+        const auto &gn = graph.nodes();
+        for (const FrontierCluster &c : frontier.clusters())
+        {
+            if (c.viewpoints.empty())
+                continue;
+            live.insert(c.id);
+            auto it = byCluster_.find(c.id);
+            bool redo = it == byCluster_.end();
+            if (!redo)
+            {
+                for (int n : it->second.node)
+                    if (n < 0 || !gn[n].alive)
+                    {
+                        redo = true;
+                        break;
+                    }
+                for (std::size_t k = 0; !redo && k < graph.added().size(); ++k)
+                    if ((gn[graph.added()[k]].position - c.mean).norm() < range_ + 2.0)
+                        redo = true;
+            }
+            if (redo)
+            {
+                assign(graph, c, byCluster_[c.id]);
+                ++recomputed;
+            }
+        }
+        for (auto it = byCluster_.begin(); it != byCluster_.end();)
+            it = live.count(it->first) ? std::next(it) : byCluster_.erase(it);
+
+        nodes_.assign(gn.size(), NodeFrontier());
+        std::vector<int> ids;
+        ids.reserve(byCluster_.size());
+        for (const auto &kv : byCluster_)
+            ids.push_back(kv.first);
+        std::sort(ids.begin(), ids.end());  // fixed order: sums repeat exactly
+        for (int cid : ids)
+        {
+            const Entry &e = byCluster_[cid];
+            const FrontierCluster *c = frontier.find(cid);
+            for (std::size_t s = 0; s < e.node.size(); ++s)
+            {
+                const int n = e.node[s];
+                if (n < 0)
+                    continue;
+                NodeFrontier &nf = nodes_[n];
+                ++nf.count;
+                nf.sum += c->samples[s];
+                if (nf.clusters.empty() || nf.clusters.back().first != cid)
+                    nf.clusters.emplace_back(cid, 0);
+                ++nf.clusters.back().second;
+            }
+        }
+        return recomputed;
+    }
+
+    std::vector<int> FrontierAssignment::activatedIds() const
+    {
+        std::vector<int> out;
+        for (int i = 0; i < (int)nodes_.size(); ++i)
+            if (nodes_[i].count > 0)
+                out.push_back(i);
+        return out;
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,325 @@
+#include "ompl_scope/skeleton/SkeletonGraph.h"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <tuple>
+
+namespace ompl_scope
+{
+    namespace
+    {
+        int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+        constexpr double kPi = 3.14159265358979323846;
+    }  // namespace
+
+    SkeletonGraph::SkeletonGraph(const DistanceSource &source, EdgeTest free, const SkeletonConfig &config)
+      : source_(source), free_(std::move(free)), config_(config)
+    {
+        config_.downsample = std::max(1, config_.downsample);
+        const Eigen::Vector3i d = source_.geometry().dims;
+        const int n = config_.downsample;
+        coarseDims_ = Eigen::Vector3i((d.x() + n - 1) / n, (d.y() + n - 1) / n, (d.z() + n - 1) / n);
+        bucket_ = std::max({config_.d_conn, config_.d_thr, 0.5});
+    }
+
+    void SkeletonGraph::clear()
+    {
+        nodes_.clear();
+        buckets_.clear();
+        removedIds_.clear();
+        addedIds_.clear();
+        alive_ = 0;
+    }
+
+    long SkeletonGraph::bucketKey(const Eigen::Vector3d &p) const
+    {
+        const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
+        const long x = (long)std::floor(q.x()) + 512, y = (long)std::floor(q.y()) + 512, z = (long)std::floor(q.z()) + 512;
+        return (z * 1024 + y) * 1024 + x;
+    }
+
+    Eigen::Vector3d SkeletonGraph::coarseCenter(const Cell &cc) const
+    {
+        const int n = config_.downsample;
+        const Cell f = (cc * n + Cell::Constant(n / 2)).cwiseMin(source_.geometry().dims - Cell::Ones());
+        return source_.geometry().center(f);
+    }
+
+    double SkeletonGraph::coarseValue(const Cell &cc) const
+    {
+        // The block's centre cell stands for the block: N^3 fewer field reads than a block maximum.
+        const int n = config_.downsample;
+        const Cell f = (cc * n + Cell::Constant(n / 2)).cwiseMin(source_.geometry().dims - Cell::Ones());
+        return source_.distance(f);
+    }
+
+    bool SkeletonGraph::isCandidate(const Cell &cc, const std::vector<double> &vals, const CellBox &vb) const
+    {
+        const Eigen::Vector3i ext = vb.max - vb.min + Cell::Ones();
+        auto at = [&](const Cell &c) -> double {
+            if (!vb.contains(c))
+                return 0.0;
+            const Cell r = c - vb.min;
+            return vals[(std::size_t)r.x() + (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())];
+        };
+        const double v = at(cc);
+        if (v < config_.min_clearance)
+            return false;
+        const double z = coarseCenter(cc).z();
+        if (z < config_.z_min || z > config_.z_max)
+            return false;
+        // Paper: a local maximum over the 26 neighbours (non-strict, so plateaus of a saturated
+        // field also yield nodes; d_thr thins them).
+        bool max26 = true;
+        for (int dz = -1; dz <= 1 && max26; ++dz)
+            for (int dy = -1; dy <= 1 && max26; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                    if ((dx || dy || dz) && at(cc + Cell(dx, dy, dz)) > v)
+                    {
+                        max26 = false;
+                        break;
+                    }
+        if (max26)
+            return true;
+        if (!config_.ridge_nodes && !config_.gvd)
+            return false;
+        // Ridge: strictly above both neighbours along an axis (horizontal ones only, unless GVD).
+        static const int axes[13][3] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, -1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, -1},
+                                        {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
+        const int nAxes = config_.gvd ? 13 : 4;
+        for (int a = 0; a < nAxes; ++a)
+        {
+            const Cell d(axes[a][0], axes[a][1], axes[a][2]);
+            if (v > at(cc + d) && v > at(cc - d))
+                return true;
+        }
+        return false;
+    }
+
+    int SkeletonGraph::addNode(const Cell &cc, const Eigen::Vector3d &p, double clearance)
+    {
+        SkeletonNode n;
+        n.cell = cc;
+        n.position = p;
+        n.clearance = clearance;
+        nodes_.push_back(n);
+        const int id = (int)nodes_.size() - 1;
+        buckets_[bucketKey(p)].push_back(id);
+        ++alive_;
+        addedIds_.push_back(id);
+        return id;
+    }
+
+    void SkeletonGraph::removeEdge(int a, int b)
+    {
+        auto &A = nodes_[a].adj, &B = nodes_[b].adj;
+        A.erase(std::remove(A.begin(), A.end(), b), A.end());
+        B.erase(std::remove(B.begin(), B.end(), a), B.end());
+    }
+
+    void SkeletonGraph::removeNode(int id)
+    {
+        SkeletonNode &n = nodes_[id];
+        for (int j : std::vector<int>(n.adj))
+            removeEdge(id, j);
+        auto &b = buckets_[bucketKey(n.position)];
+        b.erase(std::remove(b.begin(), b.end(), id), b.end());
+        n.alive = false;
+        --alive_;
+        removedIds_.push_back(id);
+    }
+
+    std::vector<int> SkeletonGraph::within(const Eigen::Vector3d &p, double r) const
+    {
+        std::vector<std::pair<double, int>> found;
+        const int reach = (int)std::ceil(r / bucket_);
+        const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
+        const long bx = (long)std::floor(q.x()), by = (long)std::floor(q.y()), bz = (long)std::floor(q.z());
+        for (long z = bz - reach; z <= bz + reach; ++z)
+            for (long y = by - reach; y <= by + reach; ++y)
+                for (long x = bx - reach; x <= bx + reach; ++x)
+                {
+                    auto it = buckets_.find(((z + 512) * 1024 + (y + 512)) * 1024 + (x + 512));
+                    if (it == buckets_.end())
+                        continue;
+                    for (int id : it->second)
+                    {
+                        const double d = (nodes_[id].position - p).norm();
+                        if (d <= r)
+                            found.emplace_back(d, id);
+                    }
+                }
+        std::sort(found.begin(), found.end());
+        std::vector<int> out;
+        out.reserve(found.size());
+        for (const auto &f : found)
+            out.push_back(f.second);
+        return out;
+    }
+
+    bool SkeletonGraph::angleOk(int id, const Eigen::Vector3d &dir) const
+    {
+        const double cosThr = std::cos(config_.theta_thr_deg * kPi / 180.0);
+        for (int j : nodes_[id].adj)
+        {
+            const Eigen::Vector3d e = (nodes_[j].position - nodes_[id].position).normalized();
+            if (e.dot(dir) >= cosThr)
+                return false;
+        }
+        return true;
+    }
+
+    void SkeletonGraph::connect(int id, bool ignoreAngle)
+    {
+        const Eigen::Vector3d p = nodes_[id].position;
+        for (int j : within(p, config_.d_conn))
+        {
+            if (j == id || std::find(nodes_[id].adj.begin(), nodes_[id].adj.end(), j) != nodes_[id].adj.end())
+                continue;
+            const Eigen::Vector3d dir = (nodes_[j].position - p).normalized();
+            if (!ignoreAngle && (!angleOk(id, dir) || !angleOk(j, -dir)))
+                continue;
+            if (!free_(p, nodes_[j].position))
+                continue;
+            nodes_[id].adj.push_back(j);
+            nodes_[j].adj.push_back(id);
+            if (ignoreAngle)
+                return;
+        }
+    }
+
+    void SkeletonGraph::rebuild()
+    {
+        clear();
+        CellBox all{Cell::Zero(), source_.geometry().dims - Cell::Ones()};
+        update(all);
+    }
+
+    void SkeletonGraph::update(const CellBox &box)
+    {
+        removedIds_.clear();
+        addedIds_.clear();
+        if (box.empty())
+            return;
+        const int n = config_.downsample;
+        const CellBox cgrid{Cell::Zero(), coarseDims_ - Cell::Ones()};
+        auto clip = [&](const CellBox &b) { return CellBox{b.min.cwiseMax(cgrid.min), b.max.cwiseMin(cgrid.max)}; };
+        // Candidacy depends on the 26 neighbours: a changed block changes its neighbours' status.
+        const CellBox B = clip(CellBox{Cell(floorDiv(box.min.x(), n), floorDiv(box.min.y(), n), floorDiv(box.min.z(), n)),
+                                       Cell(box.max.x() / n, box.max.y() / n, box.max.z() / n)}
+                                   .inflated(Cell::Ones()));
+        if (B.empty())
+            return;
+        // Suppression reaches d_thr: candidates that a removed node suppressed may now be nodes.
+        const int m = (int)std::ceil(config_.d_thr / (n * source_.geometry().res));
+        const CellBox M = clip(B.inflated(Cell::Constant(m)));
+        const CellBox V = clip(M.inflated(Cell::Ones()));
+        const Eigen::Vector3i ext = V.max - V.min + Cell::Ones();
+        std::vector<double> vals((std::size_t)ext.x() * ext.y() * ext.z());
+        std::size_t k = 0;
+        for (int z = V.min.z(); z <= V.max.z(); ++z)
+            for (int y = V.min.y(); y <= V.max.y(); ++y)
+                for (int x = V.min.x(); x <= V.max.x(); ++x)
+                    vals[k++] = coarseValue(Cell(x, y, z));
+
+        std::set<int> dirty;
+        for (int id = 0; id < (int)nodes_.size(); ++id)
+            if (nodes_[id].alive && B.contains(nodes_[id].cell))
+            {
+                for (int j : nodes_[id].adj)
+                    dirty.insert(j);
+                removeNode(id);
+            }
+        // Candidates, strongest first (ties by cell order, so results repeat exactly).
+        std::vector<std::tuple<double, int, int, int>> cand;
+        for (int z = M.min.z(); z <= M.max.z(); ++z)
+            for (int y = M.min.y(); y <= M.max.y(); ++y)
+                for (int x = M.min.x(); x <= M.max.x(); ++x)
+                    if (isCandidate(Cell(x, y, z), vals, V))
+                    {
+                        const Cell r = Cell(x, y, z) - V.min;
+                        cand.emplace_back(-vals[(std::size_t)r.x() + (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())], z, y, x);
+                    }
+        std::sort(cand.begin(), cand.end());
+        const double spacing = config_.gvd ? 0.5 * config_.d_thr : config_.d_thr;
+        for (const auto &c : cand)
+        {
+            const Cell cc(std::get<3>(c), std::get<2>(c), std::get<1>(c));
+            const Eigen::Vector3d p = coarseCenter(cc);
+            bool nearOne = false;
+            for (int j : within(p, spacing))
+                if ((nodes_[j].position - p).norm() < spacing)
+                {
+                    nearOne = true;
+                    break;
+                }
+            if (!nearOne)
+                addNode(cc, p, -std::get<0>(c));
+        }
+        // Kept edges near the change may have lost their free line (a free cell turned occupied).
+        const GridGeometry &g = source_.geometry();
+        const Eigen::Vector3d lo = g.center(box.min), hi = g.center(box.max);
+        for (int id = 0; id < (int)nodes_.size(); ++id)
+            if (nodes_[id].alive)
+                for (int j : std::vector<int>(nodes_[id].adj))
+                {
+                    if (j < id)
+                        continue;
+                    const Eigen::Vector3d a = nodes_[id].position, b = nodes_[j].position;
+                    if ((a.cwiseMax(b).array() < lo.array()).any() || (a.cwiseMin(b).array() > hi.array()).any())
+                        continue;
+                    if (!free_(a, b))
+                    {
+                        removeEdge(id, j);
+                        dirty.insert(id);
+                        dirty.insert(j);
+                    }
+                }
+        std::vector<int> work(addedIds_.begin(), addedIds_.end());
+        for (int d : dirty)
+            if (nodes_[d].alive)
+                work.push_back(d);
+        for (int id : work)
+            connect(id, false);
+        // A node the angle rule left alone still gets its nearest free link.
+        for (int id : work)
+            if (nodes_[id].adj.empty())
+                connect(id, true);
+    }
+
+    std::size_t SkeletonGraph::numEdges() const
+    {
+        std::size_t e = 0;
+        for (const auto &n : nodes_)
+            if (n.alive)
+                e += n.adj.size();
+        return e / 2;
+    }
+
+    std::vector<int> SkeletonGraph::components() const
+    {
+        std::vector<int> comp(nodes_.size(), -1);
+        int label = 0;
+        for (int s = 0; s < (int)nodes_.size(); ++s)
+        {
+            if (!nodes_[s].alive || comp[s] >= 0)
+                continue;
+            std::vector<int> stack{s};
+            comp[s] = label;
+            while (!stack.empty())
+            {
+                const int u = stack.back();
+                stack.pop_back();
+                for (int v : nodes_[u].adj)
+                    if (comp[v] < 0)
+                    {
+                        comp[v] = label;
+                        stack.push_back(v);
+                    }
+            }
+            ++label;
+        }
+        return comp;
+    }
+}  // namespace ompl_scope

@@ -1,0 +1,114 @@
+#include "ompl_scope/skeleton/SkeletonGraph.h"
+
+#include <algorithm>
+#include <deque>
+#include <queue>
+
+namespace ompl_scope
+{
+    std::vector<int> GraphSearch::pathTo(int n) const
+    {
+        std::vector<int> path;
+        if (n < 0 || n >= (int)dist.size() || dist[n] == SkeletonGraph::kInf)
+            return path;
+        for (int v = n; v >= 0; v = pred[v])
+            path.push_back(v);
+        std::reverse(path.begin(), path.end());
+        return path;
+    }
+
+    GraphSearch SkeletonGraph::search(const std::vector<std::pair<int, double>> &sources, double maxDist) const
+    {
+        GraphSearch r;
+        r.dist.assign(nodes_.size(), kInf);
+        r.hops.assign(nodes_.size(), -1);
+        r.pred.assign(nodes_.size(), -1);
+        using Item = std::pair<double, int>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+        for (const auto &s : sources)
+            if (s.first >= 0 && s.first < (int)nodes_.size() && nodes_[s.first].alive && s.second < r.dist[s.first])
+            {
+                r.dist[s.first] = s.second;
+                r.hops[s.first] = 0;
+                open.emplace(s.second, s.first);
+            }
+        while (!open.empty())
+        {
+            const auto [d, u] = open.top();
+            open.pop();
+            if (d > r.dist[u] || d > maxDist)
+                continue;
+            for (int v : nodes_[u].adj)
+            {
+                const double nd = d + (nodes_[v].position - nodes_[u].position).norm();
+                if (nd < r.dist[v] && nd <= maxDist)
+                {
+                    r.dist[v] = nd;
+                    r.hops[v] = r.hops[u] + 1;
+                    r.pred[v] = u;
+                    open.emplace(nd, v);
+                }
+            }
+        }
+        return r;
+    }
+
+    std::vector<int> SkeletonGraph::hopsFrom(const std::vector<int> &sources, int maxHops) const
+    {
+        std::vector<int> h(nodes_.size(), -1);
+        std::deque<int> q;
+        for (int s : sources)
+            if (s >= 0 && s < (int)nodes_.size() && nodes_[s].alive && h[s] < 0)
+            {
+                h[s] = 0;
+                q.push_back(s);
+            }
+        while (!q.empty())
+        {
+            const int u = q.front();
+            q.pop_front();
+            if (h[u] >= maxHops)
+                continue;
+            for (int v : nodes_[u].adj)
+                if (h[v] < 0)
+                {
+                    h[v] = h[u] + 1;
+                    q.push_back(v);
+                }
+        }
+        return h;
+    }
+
+    void SkeletonGraph::writeGraphML(std::ostream &out, const std::vector<int> &activated, const std::vector<int> &region) const
+    {
+        out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+               "<graphml xmlns=\"http://graphml.graphdrawing.org/xmlns\">\n"
+               "  <key id=\"x\" for=\"node\" attr.name=\"x\" attr.type=\"double\"/>\n"
+               "  <key id=\"y\" for=\"node\" attr.name=\"y\" attr.type=\"double\"/>\n"
+               "  <key id=\"z\" for=\"node\" attr.name=\"z\" attr.type=\"double\"/>\n"
+               "  <key id=\"clearance\" for=\"node\" attr.name=\"clearance\" attr.type=\"double\"/>\n"
+               "  <key id=\"activated\" for=\"node\" attr.name=\"activated\" attr.type=\"boolean\"/>\n"
+               "  <key id=\"region\" for=\"node\" attr.name=\"region\" attr.type=\"int\"/>\n"
+               "  <key id=\"weight\" for=\"edge\" attr.name=\"weight\" attr.type=\"double\"/>\n"
+               "  <graph id=\"skeleton\" edgedefault=\"undirected\">\n";
+        for (int i = 0; i < (int)nodes_.size(); ++i)
+        {
+            const SkeletonNode &n = nodes_[i];
+            if (!n.alive)
+                continue;
+            const bool act = i < (int)activated.size() && activated[i] != 0;
+            const int reg = i < (int)region.size() ? region[i] : -1;
+            out << "    <node id=\"n" << i << "\"><data key=\"x\">" << n.position.x() << "</data><data key=\"y\">"
+                << n.position.y() << "</data><data key=\"z\">" << n.position.z() << "</data><data key=\"clearance\">"
+                << n.clearance << "</data><data key=\"activated\">" << (act ? "true" : "false")
+                << "</data><data key=\"region\">" << reg << "</data></node>\n";
+        }
+        for (int i = 0; i < (int)nodes_.size(); ++i)
+            if (nodes_[i].alive)
+                for (int j : nodes_[i].adj)
+                    if (j > i)
+                        out << "    <edge source=\"n" << i << "\" target=\"n" << j << "\"><data key=\"weight\">"
+                            << (nodes_[i].position - nodes_[j].position).norm() << "</data></edge>\n";
+        out << "  </graph>\n</graphml>\n";
+    }
+}  // namespace ompl_scope
