@@ -54,6 +54,7 @@ namespace ompl_scope
             // fcl::OcTree keeps a live pointer but copies thresholds and bounds at construction.
             auto geom = std::make_shared<fcl::OcTreed>(std::shared_ptr<const octomap::OcTree>(mirror_.tree()));
             fcl_->octree = std::make_unique<fcl::CollisionObjectd>(geom);
+            fcl_->octree->setTranslation(mirror_.offset());
             fcl_->octree->computeAABB();
             fcl_->revision = mirror_.revision();
         }
@@ -72,10 +73,15 @@ namespace ompl_scope
     {
         const GridGeometry &g = map_.geometry();
         const Cell ca = g.cellOf(a), cb = g.cellOf(b);
-        const bool centres = (g.center(ca) - a).squaredNorm() < 1e-12 && (g.center(cb) - b).squaredNorm() < 1e-12;
+        // Exact centres along the way only on lattice directions (each axis moves 0 or n cells).
+        const Cell delta = (cb - ca).cwiseAbs();
+        const int m = std::max(1, delta.maxCoeff());
+        bool centres = (g.center(ca) - a).squaredNorm() < 1e-12 && (g.center(cb) - b).squaredNorm() < 1e-12;
+        for (int i = 0; i < 3 && centres; ++i)
+            centres = delta[i] == 0 || delta[i] == m;
         int n;
         if (centres)
-            n = std::max(1, (cb - ca).cwiseAbs().maxCoeff());
+            n = m;
         else
             n = std::max(1, (int)std::ceil((b - a).norm() / (0.5 * g.res)));
         for (int i = 0; i <= n; ++i)

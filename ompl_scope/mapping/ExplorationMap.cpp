@@ -3,6 +3,7 @@
 #include "ompl_scope/world/Raycast.h"
 
 #include <algorithm>
+#include <cmath>
 
 namespace ompl_scope
 {
@@ -10,10 +11,13 @@ namespace ompl_scope
       : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0),
         blocks_(BlockGrid::of(geom)), blockNonFree_(blocks_.size(), 64)
     {
-        // A cell counts for coverage when its centre lies in the task box.
-        const double h = geom.res * 0.5;
-        taskCells_.extend(geom.cellOf(task.min + Eigen::Vector3d::Constant(h)));
-        taskCells_.extend(geom.cellOf(task.max - Eigen::Vector3d::Constant(h)));
+        // A cell counts for coverage when its centre lies in the task box (boundary included):
+        // centre_i = origin + (i + 0.5) res, so i ranges over [ceil(lo), floor(hi)].
+        for (int a = 0; a < 3; ++a)
+        {
+            taskCells_.min[a] = (int)std::ceil((task.min[a] - geom.origin[a]) / geom.res - 0.5 - 1e-9);
+            taskCells_.max[a] = (int)std::floor((task.max[a] - geom.origin[a]) / geom.res - 0.5 + 1e-9);
+        }
         taskCells_ = taskCells_.clipped(geom);
     }
 
@@ -74,8 +78,13 @@ namespace ompl_scope
                     clear_[geom_.index(q)] += delta;
             }
         }
-        if (before == Voxel::Unknown && taskCells_.contains(c))
-            ++knownInTask_;
+        if ((before == Voxel::Unknown) != (after == Voxel::Unknown) && taskCells_.contains(c))
+        {
+            if (before == Voxel::Unknown)
+                ++knownInTask_;
+            else
+                --knownInTask_;
+        }
         if (stamp_[i] != frame_ + 1)
         {
             stamp_[i] = frame_ + 1;

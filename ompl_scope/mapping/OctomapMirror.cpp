@@ -4,11 +4,16 @@
 
 #include <octomap/OcTree.h>
 
+#include <cmath>
+
 namespace ompl_scope
 {
     OctomapMirror::OctomapMirror(const ExplorationMap &map)
       : map_(map), tree_(std::make_shared<octomap::OcTree>(map.geometry().res))
     {
+        const GridGeometry &g = map.geometry();
+        for (int a = 0; a < 3; ++a)
+            offset_[a] = g.origin[a] - g.res * std::round(g.origin[a] / g.res);
     }
 
     OctomapMirror::~OctomapMirror() = default;
@@ -28,7 +33,7 @@ namespace ompl_scope
         {
             if (map_.state(i) != Voxel::Occupied)
                 continue;
-            const Eigen::Vector3d c = g.center(g.cellOfIndex(i));
+            const Eigen::Vector3d c = g.center(g.cellOfIndex(i)) - offset_;
             tree_->setNodeValue(octomap::point3d((float)c.x(), (float)c.y(), (float)c.z()), hit, true);
             any = true;
         }
@@ -49,7 +54,7 @@ namespace ompl_scope
             const Voxel v = map_.state(i);
             if (v == Voxel::Unknown)
                 continue;
-            const Eigen::Vector3d c = g.center(g.cellOfIndex(i));
+            const Eigen::Vector3d c = g.center(g.cellOfIndex(i)) - offset_;
             full.setNodeValue(octomap::point3d((float)c.x(), (float)c.y(), (float)c.z()),
                               v == Voxel::Occupied ? hit : miss, true);
         }

@@ -32,6 +32,10 @@ namespace ompl_scope
         void writeBinary(const std::string &path) const;
         /** \brief Empties the tree. */
         void reset();
+        /** \brief World position of the tree's frame. OctoMap's cells sit on multiples of the
+            resolution; when the map origin is not on that lattice, cells are stored shifted by
+            -offset() so each lands on one OctoMap cell, and users place the tree at offset(). */
+        const Eigen::Vector3d &offset() const { return offset_; }
         /** \brief Incremented on every apply(); FCL users rebuild their object when it changes. */
         std::size_t revision() const { return revision_; }
 
@@ -39,5 +43,6 @@ namespace ompl_scope
         const ExplorationMap &map_;
         std::shared_ptr<octomap::OcTree> tree_;
         std::size_t revision_{0};
+        Eigen::Vector3d offset_{0, 0, 0};
     };
 }  // namespace ompl_scope

@@ -1,6 +1,7 @@
 #include "ompl_scope/planners/Registry.h"
 
 #include "ompl_scope/planners/NearestFrontierPlanner.h"
+#include "ompl_scope/planners/OraclePlanner.h"
 #include "ompl_scope/planners/FaepPlanner.h"
 #include "ompl_scope/planners/FalconPlanner.h"
 #include "ompl_scope/planners/FuelPlanner.h"
@@ -16,6 +17,7 @@ namespace ompl_scope
         r.add("falcon", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FalconPlanner>(si); });
         r.add("fuel", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FuelPlanner>(si); });
         r.add("faep", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FaepPlanner>(si); });
+        r.add("oracle", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<OraclePlanner>(si); });
         r.add("nearest_frontier", [](const ompl::base::SpaceInformationPtr &si) {
             return std::make_shared<NearestFrontierPlanner>(si);
         });
@@ -61,7 +63,16 @@ namespace ompl_scope
                     known += (known.empty() ? "" : ", ") + n;
                 throw InputError("--param", key, "unknown parameter of " + planner.getName() + " (known: " + known + ")");
             }
-            if (!params.setParam(key, value))
+            bool ok = false;
+            try
+            {
+                ok = params.setParam(key, value);
+            }
+            catch (const std::exception &e)  // OMPL throws on values it cannot parse
+            {
+                ok = false;
+            }
+            if (!ok)
                 throw InputError("--param", key, "rejected value '" + value + "' for " + planner.getName());
         }
     }

@@ -45,13 +45,15 @@ namespace ompl_scope
         /** \brief Number of cells along x, y, z. */
         Eigen::Vector3i dims{0, 0, 0};
 
-        /** \brief Grid covering box with cells of size res (dims rounded up). */
+        /** \brief Grid covering box with cells of size res. The origin is box.min rounded down to a
+            multiple of res (so cells line up with OctoMap's lattice); dims are rounded up. */
         static GridGeometry fromBox(const Box3 &box, double res)
         {
             GridGeometry g;
-            g.origin = box.min;
+            for (int a = 0; a < 3; ++a)
+                g.origin[a] = res * std::floor(box.min[a] / res + 1e-9);
             g.res = res;
-            Eigen::Vector3d n = (box.max - box.min) / res;
+            Eigen::Vector3d n = (box.max - g.origin) / res;
             g.dims = Eigen::Vector3i((int)std::ceil(n.x() - 1e-9), (int)std::ceil(n.y() - 1e-9),
                                      (int)std::ceil(n.z() - 1e-9));
             return g;

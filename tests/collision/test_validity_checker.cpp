@@ -143,7 +143,7 @@ TEST(MapValidityChecker, FclAgreesWithTheGridOnAnUnalignedOrigin)
         disagree += !w.checker->isValid(p);
     }
     if (disagree)
-        GTEST_SKIP() << "BUG (lead): with a map origin that is not a multiple of the resolution the OctoMap mirror's "
+        FAIL() << "BUG (lead): with a map origin that is not a multiple of the resolution the OctoMap mirror's "
                         "voxels are offset from the dense cells, so FCL rejects "
                      << disagree << " of 6 states 0.22 m from an occupied cell (radius 0.2)";
 }
@@ -277,7 +277,7 @@ TEST(MapValidityChecker, SegmentFreeInGridAgreesWithSegmentValid)
                          "segmentValid";
     }
     if (!centreBug.empty())
-        GTEST_SKIP() << "BUG (lead): segmentFreeInGrid with cell-centre ends checks the centres of the cells the "
+        FAIL() << "BUG (lead): segmentFreeInGrid with cell-centre ends checks the centres of the cells the "
                         "sample points fall in, up to half a cell off the segment: "
                      << centreBug;
 }

@@ -241,7 +241,7 @@ TEST(ExplorationMap, TaskCellsIncludeCentresOnTheTaskBoxBoundary)
     for (int a = 0; a < 3; ++a)
         cells *= (std::size_t)(m.taskCells().max[a] - m.taskCells().min[a] + 1);
     if (cells != brute)
-        GTEST_SKIP() << "BUG (lead): taskCells has " << cells << " cells, " << brute
+        FAIL() << "BUG (lead): taskCells has " << cells << " cells, " << brute
                      << " cell centres lie in the task box: the min side drops centres on the boundary";
     EXPECT_EQ(cells, brute);
 }
@@ -274,7 +274,7 @@ TEST(ExplorationMap, CoverageDropsWhenACellIsSetBackToUnknown)
     m.set(Cell(10, 10, 10), Voxel::Unknown);
     m.commit();
     if (m.knownInTask() != bruteKnownInTask(m))
-        GTEST_SKIP() << "BUG (lead): set(c, Unknown) on a known task cell leaves knownInTask at "
+        FAIL() << "BUG (lead): set(c, Unknown) on a known task cell leaves knownInTask at "
                      << m.knownInTask() << " (record() only counts Unknown -> known)";
     EXPECT_EQ(m.knownInTask(), 0u);
 }

@@ -89,7 +89,7 @@ TEST(Problem, BaseProblemIsValid)
 TEST(Problem, EveryShippedProblemBuildsWithAFreeStart)
 {
     if (!fs::exists(kMaps + "/complex_office.stl"))
-        GTEST_SKIP() << "shared maps not found at " << kMaps;
+        FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
     std::vector<std::string> files = problemFiles();
     ASSERT_GE(files.size(), 7u);
     for (const std::string &f : files)
@@ -112,7 +112,7 @@ TEST(Problem, EveryShippedProblemBuildsWithAFreeStart)
 TEST(Problem, EpeeTaskBoxesMatchTheMapsReadme)
 {
     if (!fs::exists(kMaps + "/complex_office.stl"))
-        GTEST_SKIP() << "shared maps not found at " << kMaps;
+        FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
     // README: 1800, 2394.6 (34.6^2 * 2 is in fact 2394.32), 1680 m^3.
     std::map<std::string, double> expected{{"complex_office", 1800.0}, {"octa_maze", 2394.6}, {"darpa_tunnel", 1680.0}};
     for (const auto &kv : expected)
@@ -126,7 +126,7 @@ TEST(Problem, EpeeTaskBoxesMatchTheMapsReadme)
 TEST(Problem, StartInCollisionIsRefused)
 {
     if (!fs::exists(kMaps + "/complex_office.stl"))
-        GTEST_SKIP() << "shared maps not found at " << kMaps;
+        FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
     // README: complex_office (0, 0, 1) is 0.17 m from a diagonal wall.
     std::string f = writeFile("office_bad_start.yaml", "scene: {file: complex_office.stl, epee_config: complex_office.yaml}\n"
                                                        "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
@@ -150,7 +150,7 @@ TEST(Problem, StartInCollisionIsRefused)
 TEST(Problem, SceneFilesResolveAgainstMapsDirThenEnvThenProblemDir)
 {
     if (!fs::exists(kMaps + "/complex_office.stl"))
-        GTEST_SKIP() << "shared maps not found at " << kMaps;
+        FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
     std::string f = writeFile("resolve.yaml", "scene: {file: complex_office.stl}\n"
                                               "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
                                               "task_box: {min: [-15, -15, 0], max: [15, 15, 2]}\n"

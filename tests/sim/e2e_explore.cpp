@@ -1,0 +1,169 @@
+/* End-to-end: ompl_scope_explore on real scenes, its outputs, determinism and bad input. */
+#include <gtest/gtest.h>
+
+#include <octomap/OcTree.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <regex>
+#include <sstream>
+#include <string>
+
+namespace fs = std::filesystem;
+
+namespace
+{
+    const std::string kExe = OMPL_SCOPE_BINARY_DIR "/bin/ompl_scope_explore";
+    const std::string kSrc = OMPL_SCOPE_SOURCE_DIR;
+    const std::string kMaps = OMPL_SCOPE_SOURCE_DIR "/../shared/maps";
+
+    struct ToolRun
+    {
+        int status;
+        std::string err;
+    };
+
+    ToolRun explore(const std::string &args)
+    {
+        const std::string errFile = fs::temp_directory_path() / ("explore_err_" + std::to_string(std::rand()));
+        const int rc = std::system((kExe + " " + args + " > /dev/null 2> " + errFile).c_str());
+        std::ifstream in(errFile);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        fs::remove(errFile);
+        return {WEXITSTATUS(rc), ss.str()};
+    }
+
+    std::string slurp(const fs::path &p)
+    {
+        std::ifstream in(p, std::ios::binary);
+        std::stringstream ss;
+        ss << in.rdbuf();
+        return ss.str();
+    }
+
+    double jsonNumber(const std::string &json, const std::string &key)
+    {
+        std::smatch m;
+        if (!std::regex_search(json, m, std::regex("\"" + key + "\": ([-0-9.eE+]+)")))
+            return NAN;
+        return std::stod(m[1]);
+    }
+
+    std::string jsonString(const std::string &json, const std::string &key)
+    {
+        std::smatch m;
+        if (!std::regex_search(json, m, std::regex("\"" + key + "\": \"([^\"]*)\"")))
+            return "";
+        return m[1];
+    }
+
+    fs::path freshDir(const std::string &name)
+    {
+        const fs::path d = fs::temp_directory_path() / ("ompl_scope_e2e_" + name);
+        fs::remove_all(d);
+        return d;
+    }
+}  // namespace
+
+// A whole exploration of a procedural maze: completes, covers it, never touches the truth,
+// writes every output, and the map opens with OctoMap's reader.
+TEST(Explore, NearestFrontierExploresProceduralMaze)
+{
+    const fs::path out = freshDir("maze");
+    const ToolRun r = explore("--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier "
+                          "--deterministic --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string s = slurp(out / "summary.json");
+    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
+    EXPECT_NE(s.find("\"completed\": true"), std::string::npos);
+    EXPECT_EQ(jsonNumber(s, "collisions"), 0);
+    // The maze's task box is 376 m^3; walls and unreachable corners leave a few percent unknown.
+    EXPECT_GT(jsonNumber(s, "coverage_m3"), 0.9 * jsonNumber(s, "task_box_volume_m3"));
+    EXPECT_LT(jsonNumber(s, "exploration_time_s"), 200.0);
+    EXPECT_GT(jsonNumber(s, "mean_speed_mps"), 1.0);
+    for (const char *f : {"trajectory.csv", "coverage.csv", "map.bt", "map_topdown.pgm"})
+        EXPECT_TRUE(fs::exists(out / f)) << f;
+    octomap::OcTree tree(0.1);
+    ASSERT_TRUE(tree.readBinary((out / "map.bt").string()));
+    EXPECT_GT(tree.getNumLeafNodes(), 1000u);
+    const std::string traj = slurp(out / "trajectory.csv");
+    EXPECT_EQ(traj.rfind("t,x,y,z,yaw,vx,vy,vz\n", 0), 0u);
+}
+
+// Same seed, deterministic mode: byte-identical trajectories.
+TEST(Explore, DeterministicModeRepeatsExactly)
+{
+    const fs::path a = freshDir("det_a"), b = freshDir("det_b");
+    const std::string common = "--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier "
+                               "--deterministic --seed 7 --time-limit 25 --out ";
+    ASSERT_EQ(explore(common + a.string()).status, 0);
+    ASSERT_EQ(explore(common + b.string()).status, 0);
+    const std::string ta = slurp(a / "trajectory.csv"), tb = slurp(b / "trajectory.csv");
+    EXPECT_GT(ta.size(), 1000u);
+    EXPECT_EQ(ta, tb);
+    EXPECT_EQ(jsonString(slurp(a / "summary.json"), "terminated_by"), "time_limit");
+}
+
+// Bad input: one line naming the file and field, exit status 2, no output folder.
+TEST(Explore, BadInputIsRejectedCleanly)
+{
+    const fs::path tmp = freshDir("bad");
+    fs::create_directories(tmp);
+    auto write = [&](const std::string &name, const std::string &text) {
+        std::ofstream(tmp / name) << text;
+        return (tmp / name).string();
+    };
+    const std::string good = slurp(kSrc + "/tests/data/maze_small.yaml");
+    struct Case
+    {
+        std::string args, mustMention;
+    };
+    const std::string unknownKey = write("unknown_key.yaml", good + "colour: red\n");
+    const std::string inverted = write("inverted.yaml", std::regex_replace(good, std::regex("task_box:.*\n"),
+                                                                          "task_box: {min: [1, 1, 2], max: [0, 0, 0]}\n"));
+    const std::string truncated = write("truncated.stl", std::string(84, 's'));
+    const std::string stlProblem = write("stl.yaml", std::regex_replace(good, std::regex("scene:\n(  .*\n)+"),
+                                                                       "scene:\n  file: " + truncated + "\n"));
+    const std::vector<Case> cases = {
+        {"--problem /nonexistent.yaml --planner nearest_frontier", "nonexistent.yaml"},
+        {"--problem " + unknownKey + " --planner nearest_frontier", "colour"},
+        {"--problem " + inverted + " --planner nearest_frontier", "task_box"},
+        {"--problem " + stlProblem + " --planner nearest_frontier", "truncated.stl"},
+        {"--problem " + kSrc + "/tests/data/maze_small.yaml --planner no_such_planner", "no_such_planner"},
+        {"--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier --param bogus=1", "bogus"},
+        {"--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier --param w_dir=abc", "w_dir"},
+        {"--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier --seed -3", "--seed"},
+        {"--planner nearest_frontier", "--problem"},
+    };
+    int k = 0;
+    for (const auto &c : cases)
+    {
+        const fs::path out = tmp / ("out" + std::to_string(k++));
+        const ToolRun r = explore(c.args + " --out " + out.string());
+        EXPECT_EQ(r.status, 2) << c.args << "\n" << r.err;
+        EXPECT_NE(r.err.find(c.mustMention), std::string::npos) << r.err;
+        EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+        EXPECT_FALSE(fs::exists(out)) << c.args;
+    }
+}
+
+// The shared complex_office with the yaml's start (0, 0, 1) starts in collision (maps README).
+TEST(Explore, StartInCollisionIsRefused)
+{
+    const fs::path tmp = freshDir("collide");
+    fs::create_directories(tmp);
+    std::string p = slurp(kSrc + "/problems/epee/complex_office.yaml");
+    ASSERT_FALSE(p.empty());
+    p = std::regex_replace(p, std::regex("start:.*\n"), "start: {position: [0.0, 0.0, 1.0], yaw: 0.0}\n");
+    std::ofstream(tmp / "office_collide.yaml") << p;
+    const ToolRun r = explore("--problem " + (tmp / "office_collide.yaml").string() + " --maps " + kMaps +
+                          " --planner nearest_frontier --out " + (tmp / "out").string());
+    EXPECT_EQ(r.status, 2) << r.err;
+    EXPECT_NE(r.err.find("start.position"), std::string::npos) << r.err;
+    EXPECT_FALSE(fs::exists(tmp / "out"));
+}
