@@ -19,6 +19,9 @@ namespace ompl_scope
         search_.params().step = params.astar_step;
         search_.params().max_expansions = params.astar_expansions;
         search_.params().heuristic_weight = params.astar_weight;
+        // FUEL's cost A* tests the nodes only (its 0.4 m lattice); the trajectory stage re-checks
+        // any path hint it is given, so this only affects cost estimates.
+        search_.params().check_edges = false;
         // Bounded by expansions so that deterministic runs repeat; the wall budget is a guard only.
         search_.params().time_budget = 1.0;
     }

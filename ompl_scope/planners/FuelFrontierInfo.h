@@ -24,7 +24,7 @@ namespace ompl_scope
         /** \brief A* lattice step (m). */
         double astar_step{0.4};
         /** \brief A* expansion bound (FUEL bounds by 1 ms of wall time; counts keep runs repeatable). */
-        std::size_t astar_expansions{2000};
+        std::size_t astar_expansions{1000};
         /** \brief A* heuristic weight (FUEL: 1e4, nearly greedy best-first). */
         double astar_weight{1e4};
         /** \brief Length assigned when no path is found (FUEL: 1000 m, "unreachable"). */

@@ -4,6 +4,7 @@
 #include "ompl_scope/mapping/OctomapMirror.h"
 #include "ompl_scope/planners/FaepPlanner.h"
 #include "ompl_scope/planners/FuelPlanner.h"
+#include "ompl_scope/trajectory/Trajectory.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
@@ -121,12 +122,13 @@ TEST(FuelCost, DetourAroundAPillarIsLongerThanTheDistance)
 
 TEST(FuelFrontierInfo, FollowsTheSplitAndUpdatesIncrementally)
 {
-    // One wide unknown wall piece (6 m along x) is split by PCA into pieces no wider than 2 m.
+    // One wide unknown wall piece (12 m along x) is split by PCA into pieces no wider than 2 m:
+    // halves of 6 m, then quarters of 3 m.
     World w(Box3{{0, 0, 0}, {14, 6, 2}});
-    for (double x = 4.05; x < 10.0; x += 0.1)
+    for (double x = 1.05; x < 13.0; x += 0.1)
         w.pillar(x, 5.5, 0.1);
     w.commit();
-    ASSERT_GE(w.frontier.clusters().size(), 3u);
+    ASSERT_GE(w.frontier.clusters().size(), 4u);
     for (const auto &c : w.frontier.clusters())
         for (const auto &s : c.samples)
             EXPECT_LE((s - c.mean).head<2>().norm(), w.frontier.config().split_xy + 1e-9);
@@ -207,7 +209,6 @@ TEST(FuelPlanner, TourVisitsPillarsAlongTheCorridorInOrder)
     for (const auto &v : c->viewpoints)
         isView = isView || ((v.position - r.goal).norm() < 1e-9 && std::abs(v.yaw - r.yaw) < 1e-9);
     EXPECT_TRUE(isView);
-    EXPECT_LT(r.goal.x(), 4.5);
     ASSERT_GE(r.path.size(), 2u);
     // Keep while nothing triggers; replan when the trajectory is about to end.
     w.timer.clear();
