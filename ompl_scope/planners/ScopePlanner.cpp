@@ -63,9 +63,11 @@ namespace ompl_scope
         esdf_ = nullptr;
         regions_ = RegionResult();
         probeCache_.clear();
+        pairCache_.clear();
         rspTarget_ = -1;
         rspRuns_ = 0;
         haveGoal_ = false;
+        goalCluster_ = -1;
     }
 
     void ScopePlanner::ensureGraph(const PlanningContext &ctx)
@@ -106,7 +108,10 @@ namespace ompl_scope
                                  (lo.array() <= changed.max.array()).all();
             // Probes only change when the map in their reach or their origin changed.
             if (it != probeCache_.end() && !touched && (it->second.first - r.centroid).norm() < 1e-6)
+            {
                 r.probes = it->second.second;
+                r.fresh = false;
+            }
             else
                 r.probes = castProbes(ctx.map, ctx.problem.task_box, r.centroid, reg_.probe);
             cache[id] = {r.centroid, r.probes};
@@ -121,7 +126,7 @@ namespace ompl_scope
                 it = searches.emplace(a, graph_->search({{a, 0.0}}, reg_.D_prox)).first;
             return it->second.dist[b];
         };
-        regions_ = analyzeRegions(in, dskel, reg_);
+        regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
     }
 
     PlanResult ScopePlanner::plan(const PlanningContext &ctx)
@@ -151,6 +156,16 @@ namespace ompl_scope
         {
             ScopedStage st(ctx.timer, "regions");
             updateRegions(ctx, activated);
+        }
+        // Commitment: fly on while the target cluster is unchanged. A frontier that cannot be
+        // cleared keeps its cells (and id), so the vehicle arrives and the frontier stage can
+        // retire it; switching targets before arrival would circle such frontier forever.
+        if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() &&
+            !ctx.blacklist.contains(goal_))
+        {
+            const FrontierCluster *cur = ctx.frontier.find(goalCluster_);
+            if (cur != nullptr && !cur->viewpoints.empty())
+                return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, goalCluster_};
         }
         if (activated.empty())
             return fallback(ctx);

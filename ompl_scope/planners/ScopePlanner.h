@@ -22,6 +22,12 @@ namespace ompl_scope
     double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
                              double aMax, double vzMax);
 
+    /** \brief Algorithm 2: C_ij = min over node pairs of d_skel (C_0j from the vehicle's search gs),
+        an open symmetric TSP from the vehicle (node 0), the tour's first region and its node nearest
+        to the vehicle by d_skel. Returns (region index into regs, node id), or (-1, -1). */
+    std::pair<int, int> regionSequenceTarget(const SkeletonGraph &graph, const GraphSearch &gs,
+                                             const std::vector<std::vector<int>> &regs);
+
     /** \brief SCOPE (see ScopePlanner.md for parameters and their defaults). Each iteration: the
         skeleton graph is updated inside the AABB of the map change (inflated by the ESDF range), the
         frontier is assigned to nodes, the activated nodes are probed and clustered into regions;
@@ -136,9 +142,11 @@ namespace ompl_scope
         std::unique_ptr<FrontierAssignment> assign_;
         RegionResult regions_;
         std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> probeCache_;
+        IntersectionCache pairCache_;
         int rspTarget_{-1};
         int rspRuns_{0};
         bool haveGoal_{false};
+        int goalCluster_{-1};
         Eigen::Vector3d goal_{0, 0, 0};
         double goalYaw_{0.0};
     };

@@ -156,6 +156,7 @@ namespace ompl_scope
             ++skip;
         r.path.assign(nodes.begin() + skip, nodes.end());
         haveGoal_ = true;
+        goalCluster_ = c.cluster->id;
         goal_ = c.vp->position;
         goalYaw_ = yaw;
         return r;

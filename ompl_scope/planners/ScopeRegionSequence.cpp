@@ -9,6 +9,50 @@
 
 namespace ompl_scope
 {
+    std::pair<int, int> regionSequenceTarget(const SkeletonGraph &graph, const GraphSearch &gs,
+                                             const std::vector<std::vector<int>> &regs)
+    {
+        const double inf = SkeletonGraph::kInf;
+        if (regs.empty())
+            return {-1, -1};
+        const int n = (int)regs.size() + 1;  // node 0: the vehicle's current node (fixed start)
+        tsp::CostMatrix C(n, 0.0);
+        auto minOver = [&](const std::vector<double> &d, const std::vector<int> &ids) {
+            double m = inf;
+            for (int id : ids)
+                m = std::min(m, d[id]);
+            return m;
+        };
+        const double big = 1e6;
+        for (int j = 1; j < n; ++j)
+        {
+            const double c = minOver(gs.dist, regs[j - 1]);
+            C(0, j) = C(j, 0) = c < inf ? c : big;
+        }
+        for (int i = 1; i < n; ++i)
+        {
+            // C_ij = min over node pairs of d_skel: one multi-source search per region.
+            std::vector<std::pair<int, double>> src;
+            for (int id : regs[i - 1])
+                src.emplace_back(id, 0.0);
+            const GraphSearch si = graph.search(src);
+            for (int j = i + 1; j < n; ++j)
+            {
+                const double c = minOver(si.dist, regs[j - 1]);
+                C(i, j) = C(j, i) = c < inf ? c : big;
+            }
+        }
+        const tsp::Tour tour = tsp::solveOpenPath(C, 0);
+        if (tour.order.size() < 2)
+            return {-1, -1};
+        const int r = tour.order[1] - 1;
+        int target = regs[r].front();
+        for (int id : regs[r])
+            if (gs.dist[id] < gs.dist[target])
+                target = id;
+        return {r, target};
+    }
+
     bool ScopePlanner::regionSequence(const PlanningContext &ctx, const GraphSearch &gs,
                                       const std::vector<int> &activated, Candidate &out)
     {
@@ -45,38 +89,9 @@ namespace ompl_scope
         }
         if (regs.empty())
             return false;
-        const int n = (int)regs.size() + 1;  // node 0: the vehicle's current node (fixed start)
-        tsp::CostMatrix C(n, 0.0);
-        auto minOver = [&](const std::vector<double> &d, const std::vector<int> &ids) {
-            double m = inf;
-            for (int id : ids)
-                m = std::min(m, d[id]);
-            return m;
-        };
-        const double big = 1e6;
-        for (int j = 1; j < n; ++j)
-            C(0, j) = C(j, 0) = minOver(gs.dist, regs[j - 1]);
-        for (int i = 1; i < n; ++i)
-        {
-            // C_ij = min over node pairs of d_skel: one multi-source search per region.
-            std::vector<std::pair<int, double>> src;
-            for (int id : regs[i - 1])
-                src.emplace_back(id, 0.0);
-            const GraphSearch si = graph_->search(src);
-            for (int j = i + 1; j < n; ++j)
-            {
-                const double c = minOver(si.dist, regs[j - 1]);
-                C(i, j) = C(j, i) = c < inf ? c : big;
-            }
-        }
-        const tsp::Tour tour = tsp::solveOpenPath(C, 0);
-        if (tour.order.size() < 2)
+        const int target = regionSequenceTarget(*graph_, gs, regs).second;
+        if (target < 0)
             return false;
-        const std::vector<int> &A = regs[tour.order[1] - 1];
-        int target = A.front();
-        for (int id : A)
-            if (gs.dist[id] < gs.dist[target])
-                target = id;
         if (!bestViewpoint(ctx, target, out))
             return false;
         if (usePp_)
@@ -88,6 +103,7 @@ namespace ompl_scope
     {
         // Frontier the graph does not reach (no node near it yet): nearest viewpoint, A* path.
         const Viewpoint *best = nullptr;
+        int bestCluster = -1;
         double bestD = std::numeric_limits<double>::infinity();
         for (const FrontierCluster &c : ctx.frontier.clusters())
             for (const Viewpoint &vp : c.viewpoints)
@@ -99,6 +115,7 @@ namespace ompl_scope
                 {
                     bestD = d;
                     best = &vp;
+                    bestCluster = c.id;
                 }
                 break;
             }
@@ -107,6 +124,7 @@ namespace ompl_scope
         if (haveGoal_ && ctx.remaining_s > 0.0 && (best->position - goal_).norm() < 0.3)
             return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, -1};
         haveGoal_ = true;
+        goalCluster_ = bestCluster;
         goal_ = best->position;
         goalYaw_ = best->yaw;
         return PlanResult::makeGoal(best->position, best->yaw);

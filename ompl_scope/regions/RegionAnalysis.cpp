@@ -83,20 +83,43 @@ namespace ompl_scope
     }
 
     RegionResult analyzeRegions(const std::vector<RegionInput> &in, const std::function<double(int, int)> &dskel,
-                                const RegionConfig &config)
+                                const RegionConfig &config, IntersectionCache *cache)
     {
         const int n = (int)in.size();
         RegionResult res;
-        // C_ij for every pair whose probes can meet.
-        const double reach = 2.0 * (config.probe.d_init + config.probe.D_max);
+        // 2-D box of each node's valid probes: pairs whose boxes miss each other cannot intersect.
+        std::vector<Eigen::Vector4d> box(n);
+        for (int i = 0; i < n; ++i)
+        {
+            box[i] = Eigen::Vector4d(1e18, 1e18, -1e18, -1e18);
+            for (const Probe &p : in[i].probes)
+                if (p.valid)
+                {
+                    box[i].head<2>() = box[i].head<2>().cwiseMin(p.a.cwiseMin(p.b));
+                    box[i].tail<2>() = box[i].tail<2>().cwiseMax(p.a.cwiseMax(p.b));
+                }
+        }
+        IntersectionCache next;
         std::vector<std::vector<std::pair<int, int>>> inter(n);  // (j, C_ij), C_ij > 0
         UnionFind uf(n);
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
             {
-                if ((in[i].centroid - in[j].centroid).head<2>().norm() > reach)
+                if (box[i].x() > box[j].z() || box[j].x() > box[i].z() || box[i].y() > box[j].w() || box[j].y() > box[i].w())
                     continue;
-                const int c = countIntersections(in[i].probes, in[j].probes);
+                const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
+                const std::uint64_t key = ((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b;
+                int c = -1;
+                if (cache != nullptr && !in[i].fresh && !in[j].fresh)
+                {
+                    auto it = cache->find(key);
+                    if (it != cache->end())
+                        c = it->second;
+                }
+                if (c < 0)
+                    c = countIntersections(in[i].probes, in[j].probes);
+                if (cache != nullptr)
+                    next[key] = c;
                 if (c == 0)
                     continue;
                 inter[i].emplace_back(j, c);
@@ -104,6 +127,8 @@ namespace ompl_scope
                 if (c >= config.N_thr && dskel(in[i].node, in[j].node) < config.D_prox)
                     uf.unite(i, j);
             }
+        if (cache != nullptr)
+            cache->swap(next);
         // Regions: union-find roots, then k-means splits of the large ones.
         std::map<int, std::vector<int>> byRoot;
         for (int i = 0; i < n; ++i)

@@ -4,7 +4,9 @@
 #include "ompl_scope/regions/Probes.h"
 
 #include <functional>
+#include <cstdint>
 #include <map>
+#include <unordered_map>
 #include <vector>
 
 namespace ompl_scope
@@ -35,7 +37,13 @@ namespace ompl_scope
         Eigen::Vector3d centroid{0, 0, 0};
         /** \brief Its probes. */
         std::vector<Probe> probes;
+        /** \brief True when the probes were recast in this iteration (cached pair counts of a node
+            whose probes did not change are reused). */
+        bool fresh{true};
     };
+
+    /** \brief C_ij of the previous iteration, keyed by the node-id pair. */
+    using IntersectionCache = std::unordered_map<std::uint64_t, int>;
 
     /** \brief One region. */
     struct Region
@@ -89,5 +97,5 @@ namespace ompl_scope
         takes skeleton node ids. Pairs whose probes cannot meet (centroids farther apart than
         2 (d_init + D_max)) are skipped. */
     RegionResult analyzeRegions(const std::vector<RegionInput> &inputs, const std::function<double(int, int)> &dskel,
-                                const RegionConfig &config);
+                                const RegionConfig &config, IntersectionCache *cache = nullptr);
 }  // namespace ompl_scope

@@ -20,6 +20,7 @@ namespace ompl_scope
     {
         e.mean = c.mean;
         e.node.assign(c.samples.size(), -1);
+        e.stamp.assign(c.samples.size(), 0);
         // Nodes near the cluster once; each sample takes the nearest one that sees it.
         const double ext = (map_.geometry().center(c.box.max) - map_.geometry().center(c.box.min)).norm() * 0.5;
         const std::vector<int> near = graph.within(c.mean, 2.0 * range_ + ext);
@@ -47,6 +48,7 @@ namespace ompl_scope
             }
             if (e.node[s] < 0 && !order.empty())
                 e.node[s] = order.front().second;
+            e.stamp[s] = e.node[s] >= 0 ? graph.nodes()[e.node[s]].stamp : 0;
         }
     }
 
@@ -64,8 +66,9 @@ namespace ompl_scope
             bool redo = it == byCluster_.end();
             if (!redo)
             {
-                for (int n : it->second.node)
-                    if (n < 0 || !gn[n].alive)
+                const Entry &e = it->second;
+                for (std::size_t s = 0; s < e.node.size(); ++s)
+                    if (e.node[s] < 0 || !gn[e.node[s]].alive || gn[e.node[s]].stamp != e.stamp[s])
                     {
                         redo = true;
                         break;

@@ -49,7 +49,8 @@ namespace ompl_scope
         struct Entry
         {
             Eigen::Vector3d mean{0, 0, 0};
-            std::vector<int> node;  // per sample, -1 when none
+            std::vector<int> node;           // per sample, -1 when none
+            std::vector<std::size_t> stamp;  // the node's stamp when assigned (ids are reused)
         };
         void assign(const SkeletonGraph &graph, const FrontierCluster &c, Entry &e) const;
 

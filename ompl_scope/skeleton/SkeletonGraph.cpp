@@ -27,6 +27,7 @@ namespace ompl_scope
     {
         nodes_.clear();
         buckets_.clear();
+        freeIds_.clear();
         removedIds_.clear();
         addedIds_.clear();
         alive_ = 0;
@@ -103,8 +104,20 @@ namespace ompl_scope
         n.cell = cc;
         n.position = p;
         n.clearance = clearance;
-        nodes_.push_back(n);
-        const int id = (int)nodes_.size() - 1;
+        n.stamp = nextStamp_++;
+        int id;
+        // Reuse dead slots so that per-node arrays stay as small as the live graph.
+        if (!freeIds_.empty())
+        {
+            id = freeIds_.back();
+            freeIds_.pop_back();
+            nodes_[id] = n;
+        }
+        else
+        {
+            nodes_.push_back(n);
+            id = (int)nodes_.size() - 1;
+        }
         buckets_[bucketKey(p)].push_back(id);
         ++alive_;
         addedIds_.push_back(id);
@@ -128,6 +141,7 @@ namespace ompl_scope
         n.alive = false;
         --alive_;
         removedIds_.push_back(id);
+        freeIds_.push_back(id);
     }
 
     std::vector<int> SkeletonGraph::within(const Eigen::Vector3d &p, double r) const
@@ -224,8 +238,10 @@ namespace ompl_scope
                     vals[k++] = coarseValue(Cell(x, y, z));
 
         std::set<int> dirty;
+        // Nodes in the box that are still candidates stay (a stable graph keeps goals stable);
+        // the others go.
         for (int id = 0; id < (int)nodes_.size(); ++id)
-            if (nodes_[id].alive && B.contains(nodes_[id].cell))
+            if (nodes_[id].alive && B.contains(nodes_[id].cell) && !isCandidate(nodes_[id].cell, vals, V))
             {
                 for (int j : nodes_[id].adj)
                     dirty.insert(j);

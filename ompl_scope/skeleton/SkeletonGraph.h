@@ -46,8 +46,10 @@ namespace ompl_scope
         Cell cell{0, 0, 0};
         /** \brief Clearance (m) at the node. */
         double clearance{0.0};
-        /** \brief False once removed (ids are never reused, so external caches stay valid). */
+        /** \brief False once removed; a removed id is reused by a later node. */
         bool alive{true};
+        /** \brief Unique over the graph's life: tells a reused id from the node a cache saw. */
+        std::size_t stamp{0};
         /** \brief Neighbour ids. */
         std::vector<int> adj;
     };
@@ -131,7 +133,8 @@ namespace ompl_scope
         double bucket_;
         std::vector<SkeletonNode> nodes_;
         std::unordered_map<long, std::vector<int>> buckets_;
-        std::vector<int> removedIds_, addedIds_;
+        std::vector<int> removedIds_, addedIds_, freeIds_;
+        std::size_t nextStamp_{1};
         std::size_t alive_{0};
     };
 }  // namespace ompl_scope

@@ -1,0 +1,150 @@
+// Probes, intersections, union-find, k-means, regions and S_iso against hand-computed values.
+#include "ompl_scope/regions/RegionAnalysis.h"
+
+#include <gtest/gtest.h>
+
+using namespace ompl_scope;
+
+namespace
+{
+    // 10 x 10 x 1 m map at 0.1 m, all unknown; the caller makes parts free / occupied.
+    ExplorationMap makeMap()
+    {
+        GridGeometry g = GridGeometry::fromBox(Box3{{0, 0, 0}, {10, 10, 1}}, 0.1);
+        return ExplorationMap(g, Box3{{0, 0, 0}, {10, 10, 1}});
+    }
+    void fill(ExplorationMap &m, double x0, double x1, double y0, double y1, Voxel v)
+    {
+        const GridGeometry &g = m.geometry();
+        for (int z = 0; z < g.dims.z(); ++z)
+            for (int y = 0; y < g.dims.y(); ++y)
+                for (int x = 0; x < g.dims.x(); ++x)
+                {
+                    const Eigen::Vector3d c = g.center(Cell(x, y, z));
+                    if (c.x() > x0 && c.x() < x1 && c.y() > y0 && c.y() < y1)
+                        m.set(Cell(x, y, z), v);
+                }
+        m.commit();
+    }
+    ProbeConfig pcfg()
+    {
+        ProbeConfig p;
+        p.d_init = 1.0;
+        p.D_max = 3.0;
+        p.layer_dz = 1.0;  // one layer at z = 0.5
+        p.layer_reach = 0.6;
+        return p;
+    }
+}  // namespace
+
+TEST(Probes, DepthsAgainstHandValues)
+{
+    ExplorationMap m = makeMap();
+    fill(m, 4.0, 6.0, 4.0, 6.0, Voxel::Free);      // known free square around the origin (5, 5)
+    fill(m, 7.0, 10.0, 4.8, 5.2, Voxel::Free);     // +x: known again from x = 7
+    fill(m, 3.6, 4.0, 4.0, 6.0, Voxel::Occupied);  // -x: a wall right at the free square's edge
+    const Box3 bounds{{0, 0, 0}, {10, 10, 1}};
+    // Origin 0.5 m inside the free square: +x enters unknown at 6.0 (t = 1.0), -x meets the wall.
+    const auto probes = castProbes(m, bounds, Eigen::Vector3d(5.0, 5.0, 0.5), pcfg());
+    ASSERT_EQ(probes.size(), 8u);
+    const Probe &east = probes[0], &west = probes[4], &north = probes[2];
+    // East: unknown from x = 6.0 to x = 7.0 (known again): depth 1.0.
+    EXPECT_TRUE(east.valid);
+    EXPECT_NEAR(east.depth, 1.0, 0.1);
+    EXPECT_NEAR(east.a.x(), 6.0, 0.1);
+    // West: the obstacle comes first: invalid.
+    EXPECT_FALSE(west.valid);
+    // North: unknown from y = 6.0 with nothing known beyond: clamped at D_max = 3.
+    EXPECT_TRUE(north.valid);
+    EXPECT_NEAR(north.depth, 3.0, 1e-9);
+    // From (5, 5) with d_init = 0.5: no unknown within reach in any direction: all invalid.
+    ProbeConfig p = pcfg();
+    p.d_init = 0.5;
+    for (const Probe &q : castProbes(m, bounds, Eigen::Vector3d(5.0, 5.0, 0.5), p))
+        EXPECT_FALSE(q.valid);
+    // Leaving the map ends a probe: from (9.5, 2.5) east enters unknown... the map edge at 10.
+    ExplorationMap m2 = makeMap();
+    fill(m2, 9.0, 9.8, 2.0, 3.0, Voxel::Free);
+    const auto edge = castProbes(m2, bounds, Eigen::Vector3d(9.5, 2.5, 0.5), pcfg());
+    EXPECT_TRUE(edge[0].valid);
+    EXPECT_NEAR(edge[0].depth, 0.2, 0.1);
+}
+
+TEST(Probes, SegmentIntersection)
+{
+    using V = Eigen::Vector2d;
+    EXPECT_TRUE(segmentsIntersect(V(0, 0), V(2, 2), V(0, 2), V(2, 0)));
+    EXPECT_FALSE(segmentsIntersect(V(0, 0), V(1, 0), V(0, 1), V(1, 1)));
+    EXPECT_TRUE(segmentsIntersect(V(0, 0), V(2, 0), V(1, 0), V(3, 0)));  // collinear overlap
+    EXPECT_FALSE(segmentsIntersect(V(0, 0), V(1, 0), V(2, 0), V(3, 0)));
+    Probe a, b;
+    a.valid = b.valid = true;
+    a.a = V(0, 0); a.b = V(2, 2);
+    b.a = V(0, 2); b.b = V(2, 0);
+    EXPECT_EQ(countIntersections({a}, {b}), 1);
+    b.layer = 1;
+    EXPECT_EQ(countIntersections({a}, {b}), 0);  // other layer
+}
+
+TEST(Regions, UnionFindAndKMeans)
+{
+    UnionFind uf(5);
+    uf.unite(0, 1);
+    uf.unite(3, 4);
+    uf.unite(1, 4);
+    EXPECT_EQ(uf.find(0), uf.find(3));
+    EXPECT_NE(uf.find(2), uf.find(0));
+    std::vector<Eigen::Vector3d> pts;
+    for (int i = 0; i < 5; ++i)
+        pts.emplace_back(i * 0.1, 0, 0);
+    for (int i = 0; i < 5; ++i)
+        pts.emplace_back(10 + i * 0.1, 0, 0);
+    const auto lab = kMeans(pts, 2);
+    for (int i = 1; i < 5; ++i)
+        EXPECT_EQ(lab[i], lab[0]);
+    for (int i = 6; i < 10; ++i)
+        EXPECT_EQ(lab[i], lab[5]);
+    EXPECT_NE(lab[0], lab[5]);
+}
+
+TEST(Regions, AlgorithmOneAndIsolation)
+{
+    EXPECT_DOUBLE_EQ(isolationScore(0.5, 0.1, 2, 5.0), 1.0 / (1.0 + 1.0 + 0.5));
+    // Nodes 10, 11 cross probes twice and are close on the graph: one region. Node 12 crosses
+    // node 11 once only (below N_thr = 2): its own region, and N_ext counts that crossing.
+    auto probe = [](Eigen::Vector2d a, Eigen::Vector2d b, int dir) {
+        Probe p;
+        p.valid = true;
+        p.a = a;
+        p.b = b;
+        p.dir = dir;
+        p.depth = (b - a).norm();
+        return p;
+    };
+    using V = Eigen::Vector2d;
+    RegionInput n10{10, {0, 0, 0}, {probe(V(0, 0), V(2, 2), 1), probe(V(0, 1), V(2, 1), 0)}};
+    RegionInput n11{11, {2, 0, 0}, {probe(V(2, 0), V(0, 2), 3), probe(V(1, 0), V(1, 3), 2)}};
+    RegionInput n12{12, {1, 5, 0}, {probe(V(1, 5), V(1, 2.5), 6)}};
+    RegionConfig c;
+    c.N_thr = 2;
+    c.D_prox = 5.0;
+    c.T_size = 8;
+    c.alpha = 0.5;
+    c.beta = 0.1;
+    auto dskel = [](int a, int b) { return std::abs(a - b) * 2.0; };
+    RegionResult r = analyzeRegions({n10, n11, n12}, dskel, c);
+    ASSERT_EQ(r.regions.size(), 2u);
+    EXPECT_EQ(r.regionOf.at(10), r.regionOf.at(11));
+    EXPECT_NE(r.regionOf.at(10), r.regionOf.at(12));
+    const Region &a = r.regions[r.regionOf.at(10)], &b = r.regions[r.regionOf.at(12)];
+    EXPECT_EQ(a.n_ext, 1);  // the (11, 12) crossing
+    EXPECT_EQ(b.n_ext, 1);
+    EXPECT_NEAR(b.d_avg, 2.5, 1e-9);  // one direction, depth 2.5
+    EXPECT_NEAR(b.s_iso, 1.0 / (1.0 + 0.5 + 0.25), 1e-9);
+    // The same pair far apart on the graph (d_skel >= D_prox): no strong connection.
+    RegionResult far = analyzeRegions({n10, n11, n12}, [](int, int) { return 100.0; }, c);
+    EXPECT_EQ(far.regions.size(), 3u);
+    // T_size = 1: the joined region is split by k-means.
+    c.T_size = 1;
+    EXPECT_EQ(analyzeRegions({n10, n11, n12}, dskel, c).regions.size(), 3u);
+}

@@ -1,0 +1,113 @@
+// SCOPE's cost terms against the paper's equations, the RSP target on a hand-made graph, and the
+// planner's declared parameters.
+#include "ompl_scope/planners/ScopePlanner.h"
+
+#include "ompl_scope/collision/StateSpace.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ompl_scope;
+
+TEST(ScopeCost, InitTimeMatchesEquation)
+{
+    const double vmax = 2.0, amax = 3.0;
+    const Eigen::Vector3d d0(1, 0, 0);
+    // At rest: (v_max)^2 / (2 v_max a_max).
+    EXPECT_NEAR(scopeInitTime(Eigen::Vector3d::Zero(), d0, vmax, amax), 4.0 / 12.0, 1e-12);
+    // Already at v_max along d0: nothing.
+    EXPECT_NEAR(scopeInitTime(Eigen::Vector3d(2, 0, 0), d0, vmax, amax), 0.0, 1e-12);
+    // 1 m/s backwards: (2 - 1)^2 / 12 + 2 * 1 / 3.
+    EXPECT_NEAR(scopeInitTime(Eigen::Vector3d(-1, 0, 0), d0, vmax, amax), 1.0 / 12.0 + 2.0 / 3.0, 1e-12);
+    // Sideways velocity projects to 0: like rest.
+    EXPECT_NEAR(scopeInitTime(Eigen::Vector3d(0, 1.5, 0), d0, vmax, amax), 4.0 / 12.0, 1e-12);
+}
+
+TEST(ScopeCost, PositionCostMatchesEquation)
+{
+    const double vmax = 2.0, amax = 3.0, vz = 2.0;
+    // Straight 4 m from rest: L / v + t_init.
+    std::vector<Eigen::Vector3d> straight{{0, 0, 0}, {4, 0, 0}};
+    EXPECT_NEAR(scopePositionCost(straight, Eigen::Vector3d::Zero(), vmax, amax, vz), 2.0 + 4.0 / 12.0, 1e-12);
+    // A right-angle turn after 2 m, then 2 m and 1 m up: L = 2 + sqrt(5); t_init (rest) ;
+    // turn: v_c = v_max * cos(angle); dz = 1.
+    std::vector<Eigen::Vector3d> turn{{0, 0, 0}, {2, 0, 0}, {2, 2, 1}};
+    const Eigen::Vector3d d1 = Eigen::Vector3d(0, 2, 1).normalized();
+    const double vc = vmax * d1.x();  // 0: perpendicular
+    const double tTurn = (vmax - std::abs(vc)) * (vmax - std::abs(vc)) / (2 * vmax * amax);
+    const double expect = (2.0 + std::sqrt(5.0)) / vmax + 4.0 / 12.0 + tTurn + 1.0 / vz;
+    EXPECT_NEAR(scopePositionCost(turn, Eigen::Vector3d::Zero(), vmax, amax, vz), expect, 1e-12);
+    // A reversal costs the braking term 2 |v_c| / a_max.
+    std::vector<Eigen::Vector3d> back{{0, 0, 0}, {2, 0, 0}, {0, 0, 0}};
+    const double tBack = 0.0 + 2.0 * vmax / amax;  // (v_max - v_max)^2 term is 0
+    EXPECT_NEAR(scopePositionCost(back, Eigen::Vector3d(2, 0, 0), vmax, amax, vz), 4.0 / vmax + tBack, 1e-12);
+}
+
+namespace
+{
+    // A grid field that is 1 everywhere (so each cell is a plateau maximum), with nodes placed by
+    // the d_thr spacing: a line of nodes along x with free edges.
+    struct LineField
+    {
+        GridGeometry g;
+        LineField()
+        {
+            g.origin = Eigen::Vector3d::Zero();
+            g.res = 0.1;
+            g.dims = Eigen::Vector3i(200, 3, 3);
+        }
+    };
+}  // namespace
+
+TEST(ScopeRsp, TargetOnHandMadeGraph)
+{
+    // A 20 m line of nodes 1 m apart. Regions: A around x = 3 and B around x = 6 on one side of the
+    // vehicle (x = 10), C around x = 17 on the other. Open path from the vehicle: the nearest
+    // region first only if it leads on; here going to C (7 m) then A/B (14 m) is 21 m, while
+    // B (4) -> A (3) -> C (14) is 21 m... so make C nearer: vehicle at x = 13.
+    LineField f;
+    FunctionDistanceSource src(f.g, [](const Cell &c) { return c.y() == 1 && c.z() == 1 ? 1.0 : 0.5; });
+    SkeletonConfig cfg;
+    cfg.downsample = 1;
+    cfg.d_thr = 1.0;
+    cfg.d_conn = 1.05;
+    cfg.min_clearance = 0.8;
+    cfg.ridge_nodes = false;
+    SkeletonGraph g(src, [](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, cfg);
+    g.rebuild();
+    ASSERT_GE(g.numNodes(), 19u);
+    auto nodeAt = [&](double x) {
+        int best = -1;
+        for (int i = 0; i < (int)g.nodes().size(); ++i)
+            if (g.nodes()[i].alive && (best < 0 || std::abs(g.nodes()[i].position.x() - x) < std::abs(g.nodes()[best].position.x() - x)))
+                best = i;
+        return best;
+    };
+    const std::vector<std::vector<int>> regs = {{nodeAt(2), nodeAt(3)}, {nodeAt(6)}, {nodeAt(17), nodeAt(18)}};
+    // Vehicle at x = 13: C (4 m away) then B, A: 4 + 11 + 3 = 18; B first: 7 + 3 + 15 = 25.
+    const GraphSearch gs = g.search({{nodeAt(13), 0.0}});
+    auto choice = regionSequenceTarget(g, gs, regs);
+    EXPECT_EQ(choice.first, 2);
+    EXPECT_EQ(choice.second, nodeAt(17));  // C's node nearest to the vehicle by d_skel
+    // Vehicle at x = 8: B (2) -> A (3) -> C (11) = 16 beats C first (9 + 11 + 3 = 23).
+    const GraphSearch gs2 = g.search({{nodeAt(8), 0.0}});
+    choice = regionSequenceTarget(g, gs2, regs);
+    EXPECT_EQ(choice.first, 1);
+    EXPECT_EQ(choice.second, nodeAt(6));
+}
+
+TEST(ScopePlanner, DeclaresThePapersParameters)
+{
+    auto space = makeExplorationStateSpace(Box3{{-1, -1, -1}, {1, 1, 1}});
+    auto si = std::make_shared<ExplorationSpaceInformation>(space);
+    ScopePlanner p(si);
+    for (const char *name : {"downsample", "d_thr", "d_conn", "theta_thr", "d_init", "d_max", "d_prox", "n_thr", "t_size",
+                             "alpha", "beta", "iso_threshold", "k", "use_pir", "use_rsp", "use_pp", "graph"})
+        EXPECT_TRUE(p.params().hasParam(name)) << name;
+    EXPECT_TRUE(p.params().setParam("graph", "gvd"));
+    EXPECT_EQ(p.getGraph(), "gvd");
+    EXPECT_TRUE(p.params().setParam("use_pir", "0"));
+    EXPECT_FALSE(p.getUsePir());
+    EXPECT_TRUE(p.needsEsdf());
+}

@@ -1,0 +1,200 @@
+// Skeleton graph on hand-made distance fields: chains, junctions, incremental == rebuild.
+#include "ompl_scope/skeleton/SkeletonGraph.h"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+using namespace ompl_scope;
+
+namespace
+{
+    // A free-space mask on a 0.1 m grid; the field is the exact distance to the nearest blocked
+    // cell centre (brute force over a small grid), saturated at 2 m like the project's ESDF.
+    struct Field
+    {
+        GridGeometry g;
+        std::vector<char> free;
+        std::vector<double> dist;
+        Field(int nx, int ny, int nz)
+        {
+            g.origin = Eigen::Vector3d::Zero();
+            g.res = 0.1;
+            g.dims = Eigen::Vector3i(nx, ny, nz);
+            free.assign(g.size(), 0);
+        }
+        void carve(const Cell &lo, const Cell &hi)
+        {
+            for (int z = lo.z(); z <= hi.z(); ++z)
+                for (int y = lo.y(); y <= hi.y(); ++y)
+                    for (int x = lo.x(); x <= hi.x(); ++x)
+                        free[g.index(Cell(x, y, z))] = 1;
+        }
+        void compute()
+        {
+            // Two-pass: distance to blocked cells via a bounded search window.
+            dist.assign(g.size(), 0.0);
+            const int R = 20;
+            for (std::size_t i = 0; i < g.size(); ++i)
+            {
+                if (!free[i])
+                    continue;
+                const Cell c = g.cellOfIndex(i);
+                int best = R * R;
+                for (int dz = -R; dz <= R; ++dz)
+                    for (int dy = -R; dy <= R; ++dy)
+                        for (int dx = -R; dx <= R; ++dx)
+                        {
+                            const int d2 = dx * dx + dy * dy + dz * dz;
+                            if (d2 >= best)
+                                continue;
+                            const Cell n = c + Cell(dx, dy, dz);
+                            if (!g.inside(n) || !free[g.index(n)])
+                                best = d2;
+                        }
+                dist[i] = std::min(2.0, std::sqrt((double)best) * g.res);
+            }
+        }
+        bool segFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+        {
+            const int n = (int)std::ceil((b - a).norm() / 0.05) + 1;
+            for (int i = 0; i <= n; ++i)
+            {
+                const Cell c = g.cellOf(a + (b - a) * ((double)i / n));
+                if (!g.inside(c) || dist[g.index(c)] < 0.2)
+                    return false;
+            }
+            return true;
+        }
+    };
+
+    SkeletonConfig cfg()
+    {
+        SkeletonConfig c;
+        c.downsample = 2;
+        c.d_thr = 0.8;
+        c.d_conn = 1.5;
+        c.theta_thr_deg = 30.0;
+        c.min_clearance = 0.25;
+        c.ridge_nodes = true;
+        return c;
+    }
+}  // namespace
+
+TEST(SkeletonGraph, CorridorGivesAChain)
+{
+    // A straight corridor 1 m wide, 1 m high and 8 m long.
+    Field f(100, 30, 16);
+    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
+    f.compute();
+    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
+    SkeletonGraph g(src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    g.rebuild();
+    ASSERT_GE(g.numNodes(), 5u);
+    // A chain: one component, every degree <= 2, exactly two ends, n - 1 edges.
+    int ends = 0;
+    for (const auto &n : g.nodes())
+        if (n.alive)
+        {
+            EXPECT_LE(n.adj.size(), 2u);
+            EXPECT_NEAR(n.position.y(), 1.5, 0.15);
+            ends += n.adj.size() == 1;
+        }
+    EXPECT_EQ(ends, 2);
+    EXPECT_EQ(g.numEdges(), g.numNodes() - 1);
+    const auto comp = g.components();
+    for (std::size_t i = 0; i < comp.size(); ++i)
+        if (g.nodes()[i].alive)
+            EXPECT_EQ(comp[i], comp[std::find_if(g.nodes().begin(), g.nodes().end(), [](const SkeletonNode &n) { return n.alive; }) - g.nodes().begin()]);
+}
+
+TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
+{
+    // A corridor along x with a branch along +y from its middle.
+    Field f(100, 80, 16);
+    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
+    f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
+    f.compute();
+    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
+    SkeletonGraph g(src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    g.rebuild();
+    int deg3 = 0;
+    for (const auto &n : g.nodes())
+        if (n.alive && n.adj.size() >= 3)
+        {
+            ++deg3;
+            EXPECT_NEAR(n.position.x(), 5.0, 1.0);
+            EXPECT_NEAR(n.position.y(), 1.5, 1.0);
+        }
+    EXPECT_GE(deg3, 1);
+    // Shortest paths: d_skel from one end to the branch end is about the corridor distance.
+    int west = -1, north = -1;
+    for (int i = 0; i < (int)g.nodes().size(); ++i)
+        if (g.nodes()[i].alive)
+        {
+            if (west < 0 || g.nodes()[i].position.x() < g.nodes()[west].position.x())
+                west = i;
+            if (north < 0 || g.nodes()[i].position.y() > g.nodes()[north].position.y())
+                north = i;
+        }
+    const GraphSearch s = g.search({{west, 0.0}});
+    const double straight = std::abs(g.nodes()[west].position.x() - 5.0) + std::abs(g.nodes()[north].position.y() - 1.5);
+    EXPECT_LT(s.dist[north], straight * 1.3 + 0.5);
+    EXPECT_GT(s.dist[north], (g.nodes()[north].position - g.nodes()[west].position).norm() - 1e-9);
+    const auto hops = g.hopsFrom({west});
+    EXPECT_LE(hops[north], (int)s.pathTo(north).size() - 1);
+    EXPECT_GE(hops[north], 2);
+}
+
+TEST(SkeletonGraph, IncrementalMatchesRebuild)
+{
+    // Rooms and corridors revealed in steps; after each step update() only inside the changed
+    // box. The final incremental graph must cover the rebuild's nodes and components.
+    Field f(120, 80, 16);
+    std::vector<std::pair<Cell, Cell>> steps = {{Cell(10, 10, 3), Cell(49, 29, 12)},   // room A
+                                                {Cell(50, 17, 3), Cell(79, 24, 12)},   // corridor
+                                                {Cell(80, 10, 3), Cell(109, 49, 12)},  // room B
+                                                {Cell(20, 30, 3), Cell(27, 69, 12)}};  // branch
+    SkeletonConfig c = cfg();
+    FunctionDistanceSource src(f.g, [&](const Cell &q) { return f.dist[f.g.index(q)]; });
+    auto segFree = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); };
+    SkeletonGraph inc(src, segFree, c);
+    for (const auto &s : steps)
+    {
+        f.carve(s.first, s.second);
+        f.compute();
+        // The field changes up to its saturation distance (2 m = 20 cells) around the carve.
+        inc.update(CellBox{s.first, s.second}.inflated(Cell::Constant(21)).clipped(f.g));
+    }
+    SkeletonGraph full(src, segFree, c);
+    full.rebuild();
+    ASSERT_GT(full.numNodes(), 5u);
+    auto nearest = [](const SkeletonGraph &g, const Eigen::Vector3d &p) {
+        int best = -1;
+        for (int i = 0; i < (int)g.nodes().size(); ++i)
+            if (g.nodes()[i].alive && (best < 0 || (g.nodes()[i].position - p).norm() < (g.nodes()[best].position - p).norm()))
+                best = i;
+        return best;
+    };
+    for (const auto &n : full.nodes())
+        if (n.alive)
+        {
+            const int m = nearest(inc, n.position);
+            ASSERT_GE(m, 0);
+            EXPECT_LE((inc.nodes()[m].position - n.position).norm(), c.d_thr + 1e-9);
+        }
+    // Same connectivity: one component each (the revealed space is connected).
+    auto count = [](const SkeletonGraph &g) {
+        const auto comp = g.components();
+        return comp.empty() ? 0 : *std::max_element(comp.begin(), comp.end()) + 1;
+    };
+    EXPECT_EQ(count(full), 1);
+    EXPECT_EQ(count(inc), count(full));
+    // Nodes keep their d_thr spacing.
+    for (std::size_t i = 0; i < inc.nodes().size(); ++i)
+        for (std::size_t j = i + 1; j < inc.nodes().size(); ++j)
+            if (inc.nodes()[i].alive && inc.nodes()[j].alive)
+                EXPECT_GE((inc.nodes()[i].position - inc.nodes()[j].position).norm(), c.d_thr - 1e-9);
+}
