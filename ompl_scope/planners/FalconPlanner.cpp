@@ -10,7 +10,9 @@ namespace ompl_scope
     {
         // FALCON's FSM: covered check every 0.2 s, periodic replan 3 s, replan 0.05 s before the end.
         replanPeriod_ = 0.2;
-        replanBeforeEnd_ = 0.05;
+        // 0 rather than FALCON's 0.05 s: the vehicle then hovers one frame at the goal, which is
+        // when the simulator retires frontiers that cannot be cleared (Falcon.md).
+        replanBeforeEnd_ = 0.0;
         using P = FalconPlanner;
         declareParam<double>("cell_size", this, &P::setCellSize, &P::getCellSize, "1.0:0.5:20.0");
         declareParam<int>("layers", this, &P::setLayers, &P::getLayers, "0:1:4");
@@ -58,7 +60,7 @@ namespace ompl_scope
         return lost < coveredFraction_ * targetCells_.size();
     }
 
-    std::vector<FalconFrontier> FalconPlanner::frontiers(const PlanningContext &ctx) const
+    std::vector<FalconFrontier> FalconPlanner::frontiers(const PlanningContext &ctx, int keepTarget) const
     {
         std::vector<FalconFrontier> out;
         const Box3 &task = ctx.map.taskBox();
@@ -67,7 +69,10 @@ namespace ompl_scope
             for (std::size_t k = 0; k < c.viewpoints.size(); ++k)
             {
                 const Eigen::Vector3d &p = c.viewpoints[k].position;
-                if ((p - ctx.state.position).norm() < refineCfg_.min_dist || ctx.blacklist.contains(p))
+                // The current goal stays eligible however close: otherwise a periodic replan just
+                // before arrival drops it and the vehicle never reaches (nor clears) it.
+                const bool current = c.id == keepTarget && (p - goal_).norm() < 1e-6;
+                if ((!current && (p - ctx.state.position).norm() < refineCfg_.min_dist) || ctx.blacklist.contains(p))
                     continue;
                 FalconFrontier f;
                 f.cluster = &c;
@@ -117,6 +122,7 @@ namespace ompl_scope
             return PlanResult{PlanResult::Status::Keep};
         }
         const auto t0 = std::chrono::steady_clock::now();
+        const int previous = target_;
         target_ = -1;
         const VehicleState &s = ctx.state;
         FalconCostLimits lim{ctx.problem.vehicle.v_max, ctx.problem.vehicle.a_max, ctx.problem.vehicle.yaw_rate_max,
@@ -125,7 +131,7 @@ namespace ompl_scope
         budgets.free = budgets.mixed = (std::size_t)freeExp_;
         budgets.coarse = (std::size_t)coarseExp_;
         FalconPaths paths(ctx.checker, ctx.map, lim, budgets);
-        Record rec{s.time, 0, 0, 0, 0, 0, 0, 0, 0};
+        Record rec{s.time, 0, 0, 0, 0, 0, 0, 0, 0, -1, -1, -1, Eigen::Vector3d::Zero()};
 
         std::vector<int> dirty;
         {
@@ -157,7 +163,7 @@ namespace ompl_scope
         tsp::SolverOptions opts;
         {
             ScopedStage st(ctx.timer, "cp");
-            fr = frontiers(ctx);
+            fr = frontiers(ctx, previous);
             // Active zones: free zones holding frontier viewpoints, unknown zones the graph reaches.
             std::vector<int> active;
             for (const auto &f : fr)
@@ -233,6 +239,10 @@ namespace ompl_scope
                 rec.mode = 0;
             }
         }
+        rec.z1 = cp.zones.empty() ? -1 : cp.zones[0];
+        rec.next = nextCp;
+        rec.target = target_;
+        rec.goal = r.goal;
         rec.ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
         records_.push_back(rec);
         return r;
@@ -241,9 +251,10 @@ namespace ompl_scope
     void FalconPlanner::writeOutputs(const std::string &dir) const
     {
         std::ofstream f(dir + "/falcon_iterations.csv");
-        f << "t,planner_ms,cells_relabelled,zones,edges,active_zones,cp_length,sop_nodes,mode\n";
+        f << "t,planner_ms,cells_relabelled,zones,edges,active_zones,cp_length,sop_nodes,mode,z1,next_cp,target,goal_x,goal_y,goal_z\n";
         for (const auto &r : records_)
             f << r.t << ',' << r.ms << ',' << r.cells << ',' << r.zones << ',' << r.edges << ',' << r.active << ','
-              << r.cpLen << ',' << r.sopNodes << ',' << r.mode << '\n';
+              << r.cpLen << ',' << r.sopNodes << ',' << r.mode << ',' << r.z1 << ',' << r.next << ',' << r.target << ','
+              << r.goal.x() << ',' << r.goal.y() << ',' << r.goal.z() << '\n';
     }
 }  // namespace ompl_scope

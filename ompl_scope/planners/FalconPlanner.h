@@ -59,10 +59,11 @@ namespace ompl_scope
         struct Record
         {
             double t, ms;
-            int cells, zones, edges, active, cpLen, sopNodes, mode;
+            int cells, zones, edges, active, cpLen, sopNodes, mode, z1, next, target;
+            Eigen::Vector3d goal;
         };
         bool keepCurrent(const PlanningContext &ctx) const;
-        std::vector<FalconFrontier> frontiers(const PlanningContext &ctx) const;
+        std::vector<FalconFrontier> frontiers(const PlanningContext &ctx, int keepTarget) const;
         PlanResult finish(const PlanningContext &ctx, FalconPaths &paths, const FrontierCluster &c, const Viewpoint &vp);
 
         FalconZoneConfig zoneCfg_;
