@@ -91,6 +91,9 @@ if(OMPL_SCOPE_BUILD_TESTS)
     get_filename_component(name ${src} NAME_WE)
     add_executable(${name} ${src})
     target_link_libraries(${name} PRIVATE ompl_scope yaml-cpp GTest::gtest_main)
+    if(TARGET ompl_scope_harness AND src MATCHES "/tests/benchmark/")
+      target_link_libraries(${name} PRIVATE ompl_scope_harness)
+    endif()
     target_compile_definitions(${name} PRIVATE
       OMPL_SCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
       OMPL_SCOPE_BINARY_DIR="${CMAKE_BINARY_DIR}")

@@ -80,15 +80,22 @@ namespace ompl_scope
             std::map<pid_t, std::pair<std::size_t, std::chrono::steady_clock::time_point>> running;
             std::size_t next = 0;
             bool forwarded = false;
+            const bool tty = isatty(2) != 0;
+            std::size_t lastShown = (std::size_t)-1;
             auto bar = [&]() {
+                const std::size_t shown = res.finished + res.failed.size() + 1000000 * running.size();
+                if (!tty && shown == lastShown)
+                    return;  // into a file: one line per change, not five per second
+                lastShown = shown;
                 const double el = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
                 const std::size_t done = alreadyDone + res.finished + res.failed.size();
                 const std::size_t here = res.finished + res.failed.size();
                 std::string eta = "?";
                 if (here > 0)
                     eta = hms(busySeconds / here * (double)(total - done) / std::max(1, jobs));
-                std::fprintf(stderr, "\r[benchmark] %zu/%zu runs done (%zu failed), %zu running, elapsed %s, ETA %s   ",
-                             done, total, res.failed.size(), running.size(), hms(el).c_str(), eta.c_str());
+                std::fprintf(stderr, "%s[benchmark] %zu/%zu runs done (%zu failed), %zu running, elapsed %s, ETA %s   %s",
+                             tty ? "\r" : "", done, total, res.failed.size(), running.size(), hms(el).c_str(),
+                             eta.c_str(), tty ? "" : "\n");
                 std::fflush(stderr);
             };
             while (next < todo.size() || !running.empty())

@@ -1,0 +1,196 @@
+/* ompl_scope_benchmark end to end on a tiny maze: the logs it writes import into
+   ompl_benchmark_statistics without a warning and the views query; a study split into shards and
+   merged, and a study interrupted and resumed, give the same runs with the same values as the
+   uninterrupted one (deterministic mode). */
+#include "harness/Assemble.h"
+#include "harness/OmplLog.h"
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <fstream>
+#include <csignal>
+#include <filesystem>
+#include <map>
+#include <sys/wait.h>
+#include <thread>
+#include <unistd.h>
+
+namespace fs = std::filesystem;
+using namespace ompl_scope::harness;
+
+namespace
+{
+    const std::string kBin = std::string(OMPL_SCOPE_BINARY_DIR) + "/bin/ompl_scope_benchmark";
+    const std::string kProblem = std::string(OMPL_SCOPE_SOURCE_DIR) + "/tests/data/bench_tiny.yaml";
+
+    std::string root() { return "/tmp/ompl_scope_e2e_benchmark_" + std::to_string(getpid()); }
+
+    std::vector<std::string> study(const std::string &out, std::vector<std::string> extra = {})
+    {
+        std::vector<std::string> a = {kBin, "--problems", kProblem, "--planners", "nearest_frontier,not_a_planner",
+                                      "--runs", "3", "--no-figures", "--oracle-cache", root() + "/oracle_cache",
+                                      "--out", out};
+        a.insert(a.end(), extra.begin(), extra.end());
+        return a;
+    }
+
+    int run(const std::vector<std::string> &argv, std::string *output = nullptr)
+    {
+        std::string o;
+        const int rc = runCommand(argv, o);
+        if (output)
+            *output = o;
+        if (rc != 0)
+            std::cerr << o;
+        return rc;
+    }
+
+    /** (planner, run index) -> the run's values that repeat in deterministic mode, + progress. */
+    std::map<std::string, std::string> deterministicRuns(const std::string &logPath)
+    {
+        const OmplLog log = parseLogFile(logPath);
+        std::map<std::string, std::string> out;
+        for (const auto &p : log.planners)
+            for (std::size_t i = 0; i < p.runs.size(); ++i)
+            {
+                std::string v;
+                for (const auto &kv : p.runs[i])
+                {
+                    const std::string &k = kv.first;
+                    const bool wall = k == "time REAL" || k == "memory REAL" || k == "coverage REAL" ||
+                                      k == "sim_time REAL" || k == "sim_wall_time REAL" || k == "peak_rss REAL" ||
+                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("total_ms_", 0) == 0 ||
+                                      k.rfind("stage_", 0) == 0 || k.rfind("perception_", 0) == 0;
+                    if (!wall)
+                        v += k + "=" + kv.second + ";";
+                }
+                for (const auto &s : p.progress.at(i))
+                    for (const auto &x : s)
+                        v += x + ",";
+                out[p.name + "/" + p.runs[i].at("run_index INTEGER")] = v;
+            }
+        return out;
+    }
+
+    class BenchmarkE2E : public ::testing::Test
+    {
+    protected:
+        static void SetUpTestSuite()
+        {
+            fs::remove_all(root());
+            fs::create_directories(root());
+            ASSERT_EQ(run(study(root() + "/full")), 0);
+        }
+        static void TearDownTestSuite() { fs::remove_all(root()); }
+        static std::string fullLog() { return root() + "/full/bench_tiny.log"; }
+    };
+}  // namespace
+
+TEST_F(BenchmarkE2E, LogImportsWithoutWarningAndViewsQuery)
+{
+    ASSERT_TRUE(fs::exists(fullLog()));
+    ASSERT_TRUE(fs::exists(root() + "/full/results.db"));
+    ASSERT_TRUE(fs::exists(root() + "/full/table.md"));
+    ASSERT_TRUE(fs::exists(root() + "/full/table.csv"));
+    // Import the log again on its own and look at everything the importer says.
+    std::string out;
+    const std::string db = root() + "/check.db";
+    ASSERT_EQ(run({"/usr/bin/python3", "/usr/bin/ompl_benchmark_statistics", fullLog(), "-d", db}, &out), 0);
+    EXPECT_EQ(out.find("arning"), std::string::npos) << out;
+    EXPECT_EQ(out.find("rror"), std::string::npos) << out;
+    const std::string q =
+        "import sqlite3,sys\n"
+        "c=sqlite3.connect(sys.argv[1])\n"
+        "b=c.execute('SELECT * FROM bestPlannerConfigs').fetchall()\n"
+        "e=c.execute('SELECT * FROM bestPlannerConfigsPerExperiment').fetchall()\n"
+        "n=c.execute('SELECT COUNT(*) FROM runs').fetchone()[0]\n"
+        "s=c.execute('SELECT COUNT(*) FROM runs WHERE solved=1').fetchone()[0]\n"
+        "p=c.execute('SELECT COUNT(*) FROM progress').fetchone()[0]\n"
+        "t=c.execute('SELECT t_oracle FROM experiments').fetchone()[0]\n"
+        "r=c.execute('SELECT MIN(t_over_oracle) FROM runs').fetchone()[0]\n"
+        "print(len(b),len(e),n,s,p>0,t>0,r>0)\n";
+    ASSERT_EQ(run({"/usr/bin/python3", "-c", q, db}, &out), 0);
+    // 2 planners (nearest_frontier, oracle) in the views; 3 + 1 runs, all completed.
+    EXPECT_EQ(out, "2 2 4 4 True True True\n");
+    // The planner that is not registered was skipped, the oracle's time is in the table.
+    const OmplLog log = parseLogFile(fullLog());
+    ASSERT_EQ(log.planners.size(), 2u);
+    EXPECT_EQ(log.planners[0].name, "geometric_nearest_frontier");
+    EXPECT_EQ(log.planners[1].name, "geometric_oracle");
+    for (const auto &r : log.planners[0].runs)
+        EXPECT_EQ(r.at("collisions INTEGER"), "0");
+    std::string table;
+    std::ifstream tf(root() + "/full/table.md");
+    std::getline(tf, table, '\0');
+    EXPECT_NE(table.find("T_oracle"), std::string::npos);
+    EXPECT_NE(table.find("| nearest_frontier |"), std::string::npos);
+}
+
+TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)
+{
+    std::vector<std::string> dirs;
+    for (int i = 1; i <= 3; ++i)
+    {
+        dirs.push_back(root() + "/shard" + std::to_string(i));
+        ASSERT_EQ(run(study(dirs.back(), {"--shard", std::to_string(i) + "/3"})), 0);
+    }
+    std::vector<std::string> m = {kBin, "--merge"};
+    m.insert(m.end(), dirs.begin(), dirs.end());
+    m.insert(m.end(), {"--out", root() + "/merged", "--no-figures"});
+    ASSERT_EQ(run(m), 0);
+    const auto full = deterministicRuns(fullLog());
+    const auto merged = deterministicRuns(root() + "/merged/bench_tiny.log");
+    EXPECT_EQ(full.size(), 4u);
+    EXPECT_EQ(merged.size(), full.size());
+    for (const auto &kv : full)
+    {
+        ASSERT_EQ(merged.count(kv.first), 1u) << kv.first;
+        EXPECT_EQ(merged.at(kv.first), kv.second) << kv.first;
+    }
+}
+
+TEST_F(BenchmarkE2E, InterruptedStudyResumesToTheSameRuns)
+{
+    const std::string out = root() + "/resumed";
+    const auto argv = study(out);
+    const pid_t pid = fork();
+    if (pid == 0)
+    {
+        std::vector<char *> a;
+        for (const auto &s : argv)
+            a.push_back(const_cast<char *>(s.c_str()));
+        a.push_back(nullptr);
+        execv(a[0], a.data());
+        _exit(127);
+    }
+    // Interrupt once the oracle and one run have finished.
+    const auto t0 = std::chrono::steady_clock::now();
+    while (findRecords(out).size() < 2 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    kill(pid, SIGINT);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 130);
+    // The log holds exactly the finished runs and imports.
+    const std::size_t finished = findRecords(out).size();
+    EXPECT_GE(finished, 2u);
+    EXPECT_LT(finished, 4u);
+    EXPECT_EQ(deterministicRuns(out + "/bench_tiny.log").size(), finished);
+    std::string o;
+    ASSERT_EQ(run({"/usr/bin/python3", "/usr/bin/ompl_benchmark_statistics", out + "/bench_tiny.log", "-d",
+                   root() + "/partial.db"}, &o), 0);
+    EXPECT_EQ(o.find("arning"), std::string::npos) << o;
+
+    ASSERT_EQ(run(study(out, {"--resume"}), &o), 0);
+    EXPECT_NE(o.find("already done"), std::string::npos);
+    const auto full = deterministicRuns(fullLog());
+    const auto resumed = deterministicRuns(out + "/bench_tiny.log");
+    EXPECT_EQ(resumed.size(), full.size());
+    for (const auto &kv : full)
+    {
+        ASSERT_EQ(resumed.count(kv.first), 1u) << kv.first;
+        EXPECT_EQ(resumed.at(kv.first), kv.second) << kv.first;
+    }
+}
