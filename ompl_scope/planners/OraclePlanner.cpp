@@ -41,6 +41,8 @@ namespace ompl_scope
         safe_.clear();
         tour_.clear();
         next_ = 0;
+        stall_ = 0;
+        stallTarget_ = (std::size_t)-1;
     }
 
     bool OraclePlanner::truthFree(const TruthGrid &truth, const Eigen::Vector3d &p) const
@@ -289,7 +291,7 @@ namespace ompl_scope
 
     bool OraclePlanner::done(const PlanningContext &ctx, const Viewpoint &v) const
     {
-        if ((ctx.state.position - v.p).norm() < 0.3 && yawDiff(ctx.state.yaw, v.yaw) < 0.35)
+        if ((ctx.state.position - v.p).norm() < 0.3 && yawDiff(ctx.state.yaw, v.yaw) < 0.5)
             return true;
         // Its blocks are (mostly) known already: nothing left to see from there.
         const CellBox &tc = ctx.map.taskCells();
@@ -330,7 +332,15 @@ namespace ompl_scope
         while (next_ < tour_.size())
         {
             const Viewpoint &v = tour_[next_];
-            if (done(ctx, v))
+            // A target the vehicle hovers at without finishing it (a yaw or pose the trajectory
+            // stage cannot reach, blocks no view can clear) is left after a few iterations.
+            if ((pos - stallAt_).norm() > 0.1 || stallTarget_ != next_)
+            {
+                stallAt_ = pos;
+                stallTarget_ = next_;
+                stall_ = 0;
+            }
+            if (done(ctx, v) || ++stall_ > 12)
             {
                 ++next_;
                 continue;

@@ -79,5 +79,8 @@ namespace ompl_scope
         std::vector<std::vector<std::pair<int, double>>> adj_;
         std::vector<Viewpoint> tour_;
         std::size_t next_{0};
+        Eigen::Vector3d stallAt_{0, 0, 0};
+        std::size_t stallTarget_{(std::size_t)-1};
+        int stall_{0};
     };
 }  // namespace ompl_scope
