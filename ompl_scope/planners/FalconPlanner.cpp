@@ -34,6 +34,8 @@ namespace ompl_scope
         declareParam<double>("periodic_replan", this, &P::setPeriodicReplan, &P::getPeriodicReplan, "0.1:0.1:30.0");
         declareParam<double>("covered_fraction", this, &P::setCoveredFraction, &P::getCoveredFraction, "0.0:0.05:1.0");
         declareParam<int>("free_expansions", this, &P::setFreeExpansions, &P::getFreeExpansions, "10:10:1000000");
+        declareParam<int>("refine_expansions", this, &P::setRefineExpansions, &P::getRefineExpansions, "10:10:1000000");
+        declareParam<double>("visited_radius", this, &P::setVisitedRadius, &P::getVisitedRadius, "0.0:0.05:3.0");
         declareParam<int>("coarse_expansions", this, &P::setCoarseExpansions, &P::getCoarseExpansions, "1:1:100000");
     }
 
@@ -46,6 +48,7 @@ namespace ompl_scope
         targetCells_.clear();
         lastFull_ = -1e9;
         records_.clear();
+        visited_.clear();
     }
 
     bool FalconPlanner::keepCurrent(const PlanningContext &ctx) const
@@ -73,6 +76,11 @@ namespace ompl_scope
                 // before arrival drops it and the vehicle never reaches (nor clears) it.
                 const bool current = c.id == keepTarget && (p - goal_).norm() < 1e-6;
                 if ((!current && (p - ctx.state.position).norm() < refineCfg_.min_dist) || ctx.blacklist.contains(p))
+                    continue;
+                bool seen = false;
+                for (const auto &v : visited_)
+                    seen = seen || (v - p).norm() < visitedRadius_;
+                if (seen)
                     continue;
                 FalconFrontier f;
                 f.cluster = &c;
@@ -116,6 +124,10 @@ namespace ompl_scope
 
     PlanResult FalconPlanner::plan(const PlanningContext &ctx)
     {
+        // Arrived (hovering at the goal) while the target is not covered: it cannot be cleared
+        // from there; even when its cells change later, that viewpoint is not worth a return.
+        if (target_ >= 0 && ctx.remaining_s <= 0.0 && (ctx.state.position - goal_).norm() < 0.3)
+            visited_.push_back(goal_);
         if (keepCurrent(ctx))
         {
             ScopedStage st(ctx.timer, "keep");
@@ -199,7 +211,10 @@ namespace ompl_scope
                 for (int i : seq)
                     chain.push_back(fr[i]);
                 const Eigen::Vector3d end = nextCp >= 0 ? Z[nextCp].center : Eigen::Vector3d::Zero();
-                const Viewpoint vp = falconRefine(paths, s, chain, nextCp >= 0 ? &end : nullptr, ctx.blacklist, refineCfg_);
+                FalconPathBudgets rb = budgets;
+                rb.free = (std::size_t)refineExp_;
+                FalconPaths refinePaths(ctx.checker, ctx.map, lim, rb);  // FUEL's 1 ms A* per DAG edge
+                const Viewpoint vp = falconRefine(refinePaths, s, chain, nextCp >= 0 ? &end : nullptr, ctx.blacklist, refineCfg_);
                 r = finish(ctx, paths, *chain[0].cluster, vp);
                 rec.mode = 2;
             }

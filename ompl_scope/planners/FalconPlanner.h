@@ -53,6 +53,8 @@ namespace ompl_scope
         OMPL_SCOPE_FALCON_PARAM(double, CoveredFraction, coveredFraction_)
         OMPL_SCOPE_FALCON_PARAM(int, FreeExpansions, freeExp_)
         OMPL_SCOPE_FALCON_PARAM(int, CoarseExpansions, coarseExp_)
+        OMPL_SCOPE_FALCON_PARAM(int, RefineExpansions, refineExp_)
+        OMPL_SCOPE_FALCON_PARAM(double, VisitedRadius, visitedRadius_)
 #undef OMPL_SCOPE_FALCON_PARAM
 
     private:
@@ -74,6 +76,10 @@ namespace ompl_scope
         double coveredFraction_{0.25};
         int freeExp_{2000};
         int coarseExp_{60};
+        int refineExp_{500};
+        double visitedRadius_{0.5};
+        // Goals reached whose cluster was not cleared: their viewpoints are not targeted again.
+        std::vector<Eigen::Vector3d> visited_;
         std::unique_ptr<FalconZones> zones_;
         // Current target: its cluster's cells (for FALCON's "covered" check) and the goal.
         int target_{-1};
