@@ -32,7 +32,7 @@ namespace ompl_scope
                     const bool out = !bounds.contains(p);
                     if (entry < 0)
                     {
-                        if (out || t > config.d_init)
+                        if (out || t > config.d_init + 1e-6)
                             break;
                         const Voxel v = map.stateAt(p);
                         if (v == Voxel::Occupied)

@@ -217,7 +217,16 @@ namespace ompl_scope
         if (box.empty())
             return;
         const int n = config_.downsample;
-        const CellBox cgrid{Cell::Zero(), coarseDims_ - Cell::Ones()};
+        CellBox cgrid{Cell::Zero(), coarseDims_ - Cell::Ones()};
+        {
+            // Only layers that can hold nodes (z_min..z_max), plus one for their neighbours.
+            const double h = n * source_.geometry().res, oz = source_.geometry().origin.z();
+            const double big = 1e6;
+            const int zlo = (int)std::max(-big, std::floor((config_.z_min - oz) / h) - 1);
+            const int zhi = (int)std::min(big, std::ceil((config_.z_max - oz) / h) + 1);
+            cgrid.min.z() = std::max(cgrid.min.z(), std::min(zlo, cgrid.max.z()));
+            cgrid.max.z() = std::min(cgrid.max.z(), std::max(zhi, cgrid.min.z()));
+        }
         auto clip = [&](const CellBox &b) { return CellBox{b.min.cwiseMax(cgrid.min), b.max.cwiseMin(cgrid.max)}; };
         // Candidacy depends on the 26 neighbours: a changed block changes its neighbours' status.
         const CellBox B = clip(CellBox{Cell(floorDiv(box.min.x(), n), floorDiv(box.min.y(), n), floorDiv(box.min.z(), n)),
