@@ -244,6 +244,11 @@ namespace ompl_scope
                 for (std::size_t i = 0; i < layers[l - 1].size(); ++i)
                 {
                     const Viewpoint &a = *layers[l - 1][i];
+                    // Exact pruning: the straight-line cost bounds the path cost from below.
+                    const double lb = FuelPathCost::cost((b.position - a.position).norm(), a.position, zero, a.yaw,
+                                                         b.position, b.yaw, params_);
+                    if (dist[l - 1][i] + lb >= dist[l][j])
+                        continue;
                     const double d = dist[l - 1][i] + cost.full(a.position, zero, a.yaw, b.position, b.yaw);
                     if (d < dist[l][j])
                     {
