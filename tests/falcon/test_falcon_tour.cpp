@@ -82,3 +82,42 @@ TEST(FalconTour, CoveragePathOnHandMadeScene)
     ASSERT_EQ(cp.legs.size(), 5u);
     EXPECT_NEAR(cp.legs[0], m(0, 3), 1e-12);
 }
+
+TEST(FalconTour, LocalOrderVisitsNextZoneFrontiersBeforeTheNextCpZone)
+{
+    Corridor s;
+    FalconZones zones(s.map, FalconZoneConfig());
+    zones.update(CellBox());
+    const int c1 = zones.zoneAt({7.5, 2.5, 1}, true), c2 = zones.zoneAt({12.5, 2.5, 1}, true),
+              c3 = zones.zoneAt({16.0, 2.5, 1}, true);
+    FalconPaths paths(*s.checker, s.map, FalconCostLimits{}, FalconPathBudgets{});
+    VehicleState st;
+    st.position = Eigen::Vector3d(2.55, 2.45, 1.05);
+    // Three clusters: two in the next CP zone (c1), one in c2 (not part of the local problem).
+    std::vector<FrontierCluster> cl(3);
+    const Eigen::Vector3d at[3] = {{8.55, 2.45, 1.05}, {6.05, 2.45, 1.05}, {12.05, 2.45, 1.05}};
+    std::vector<FalconFrontier> fr;
+    for (int i = 0; i < 3; ++i)
+    {
+        cl[i].id = i;
+        cl[i].viewpoints.push_back(Viewpoint{at[i], 0.0, 20});
+        FalconFrontier f;
+        f.cluster = &cl[i];
+        f.zone = zones.zoneAt(at[i], true);
+        f.cell = zones.cellOf(at[i]);
+        fr.push_back(f);
+    }
+    ASSERT_EQ(fr[0].zone, c1);
+    ASSERT_EQ(fr[2].zone, c2);
+    const std::vector<int> active{c1, c2, c3};
+    const FalconCoveragePath cp =
+        falconCoveragePath(falconCoverageMatrix(zones, paths, st, active, FalconTourConfig()), active, tsp::SolverOptions());
+    ASSERT_EQ(cp.zones, active);
+    int next = -2;
+    std::size_t n = 0;
+    const auto seq = falconLocalOrder(zones, paths, st, fr, cp, FalconTourConfig(), tsp::SolverOptions(), next, n);
+    // Pose, two frontiers, CP zones c2 and c3; the nearer frontier first, then the farther one.
+    EXPECT_EQ(n, 5u);
+    EXPECT_EQ(seq, (std::vector<int>{1, 0}));
+    EXPECT_EQ(next, c2);
+}
