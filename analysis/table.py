@@ -4,7 +4,8 @@
 Writes OUTDIR/table.md and OUTDIR/table.csv. Columns: exploration time (s), computation per
 planning iteration (ms; pooled over all iterations of all runs), flight speed (m/s), path length
 (m), coverage (m^3), each mean and std over runs; successes / runs (solved = exploration
-completed); T / T_oracle (mean of the per-run ratios); T_oracle of the scene.
+completed); T / T_oracle (mean of the per-run ratios
+of the completed runs); T_oracle of the scene.
 """
 import csv
 import math
@@ -51,7 +52,8 @@ def main():
             v = mean_std(g("flight_speed"))
             p = mean_std(g("path_length"))
             cov = mean_std(g("coverage_m3"))
-            ratio = mean_std(g("t_over_oracle"))
+            # A run cut off by the time limit has no exploration time to compare: completed only.
+            ratio = mean_std([r.get("t_over_oracle") for r in rs if r.get("solved")])
             succ = sum(1 for r in rs if r.get("solved"))
             coll = sum((r.get("collisions") or 0) for r in rs)
             rows.append(dict(scene=scene, method=planner, runs=len(rs), success=succ,
