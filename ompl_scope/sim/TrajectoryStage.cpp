@@ -1,71 +1,80 @@
 #include "ompl_scope/sim/TrajectoryStage.h"
 
-#include "ompl_scope/trajectory/Shortcut.h"
-#include "ompl_scope/trajectory/Validity.h"
-
 namespace ompl_scope
 {
     TrajectoryStage::TrajectoryStage(const MapValidityChecker &checker, ompl::base::SpaceInformationPtr si,
                                      const VehicleLimits &limits)
       : checker_(checker)
-      , si_(std::move(si))
+      , limits_(limits)
       , point_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); })
       , segment_([&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
           return checker.segmentFreeInGrid(a, b);
       })
       , search_(point_, segment_)
-      , timing_(segment_, limits)
+      , planner_(point_, segment_, std::move(si))
     {
         // Expansion-bounded (deterministic); the wall budget is only a guard.
         search_.params().max_expansions = 200000;
-        search_.params().step = 2 * checker.resolution();
         search_.params().time_budget = 2.0;
+        search_.params().step = 2 * checker.resolution();
     }
 
     std::optional<StageResult> TrajectoryStage::build(const VehicleState &start, const PlanResult &goal)
     {
         if (!checker_.isValid(goal.goal))
             return std::nullopt;
-        Waypoints path;
+        TrajectoryRequest req;
+        req.start_p = start.position;
+        req.start_v = start.velocity;
+        req.start_yaw = start.yaw;
+        req.goal_p = goal.goal;
+        req.goal_yaw = goal.yaw;
+        req.limits = limits_;
+        Waypoints hint;
         if (!goal.path.empty())
         {
-            path.push_back(start.position);
-            for (const auto &p : goal.path)
-                if ((p - path.back()).norm() > 1e-6)
-                    path.push_back(p);
-            if ((goal.goal - path.back()).norm() > 1e-6)
-                path.push_back(goal.goal);
-            if (!pathValid(path, segment_))
-                path.clear();
+            hint.push_back(start.position);
+            hint.insert(hint.end(), goal.path.begin(), goal.path.end());
+            hint.push_back(goal.goal);
+            if (!pathValid(hint, segment_))
+                hint.clear();
         }
-        if (path.empty())
+        if (hint.empty())
         {
-            // Lattice anchored at the start cell's centre: its nodes are cell centres (O(1) tests).
+            // No valid hint: search from the start cell's centre, where node tests are O(1).
             const Eigen::Vector3d s = checker_.snapToCell(start.position);
             if (!segment_(start.position, s))
                 return std::nullopt;
             auto found = search_.search(s, goal.goal);
             if (!found)
                 return std::nullopt;
-            path = std::move(*found);
-            if ((path.front() - start.position).norm() > 1e-9)
-                path.insert(path.begin(), start.position);
+            hint = std::move(*found);
+            hint.insert(hint.begin(), start.position);
         }
-        StageResult r;
-        r.waypoints = shortcut(path, si_, segment_);
-        auto traj = timing_.compute(r.waypoints, start.velocity, start.yaw, goal.yaw);
-        if (!traj)
+        req.hint = std::move(hint);
+        TrajectoryResult r = planner_.plan(req);
+        if (r.status != PlanStatus::ok)
             return std::nullopt;
-        r.trajectory = std::move(*traj);
-        return r;
+        return StageResult{std::move(r.waypoints), std::move(r.trajectory)};
     }
 
     std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built, double goalYaw)
     {
-        Waypoints w = built.waypoints;
-        if (w.empty() || !segment_(s.p, w.size() > 1 ? w[1] : w[0]))
+        if (built.waypoints.empty())
             return std::nullopt;
-        w[0] = s.p;
-        return timing_.compute(w, s.v, s.yaw, goalYaw);
+        TrajectoryRequest req;
+        req.start_p = s.p;
+        req.start_v = s.v;
+        req.start_yaw = s.yaw;
+        req.goal_p = built.waypoints.back();
+        req.goal_yaw = goalYaw;
+        req.limits = limits_;
+        Waypoints hint = built.waypoints;
+        hint.front() = s.p;
+        req.hint = hint;
+        TrajectoryResult r = planner_.plan(req);
+        if (r.status != PlanStatus::ok || !r.used_hint)
+            return std::nullopt;
+        return std::move(r.trajectory);
     }
 }  // namespace ompl_scope

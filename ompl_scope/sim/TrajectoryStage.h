@@ -3,8 +3,7 @@
 
 #include "ompl_scope/collision/MapValidityChecker.h"
 #include "ompl_scope/planners/PlanningContext.h"
-#include "ompl_scope/trajectory/PathSearch.h"
-#include "ompl_scope/trajectory/TimeParameterization.h"
+#include "ompl_scope/trajectory/TrajectoryPlanner.h"
 
 #include <optional>
 
@@ -19,10 +18,11 @@ namespace ompl_scope
         Trajectory trajectory;
     };
 
-    /** \brief Start state -> goal pose: the planner's path hint when it is valid, else A* on the
-        dense map; shortcut with OMPL's PathSimplifier on the FCL checker; time-parameterised from
-        the current velocity under the vehicle limits. Dense-grid checks (exact for voxels, and
-        cheaper than FCL queries) guard the search and the corridor. */
+    /** \brief Start state -> goal pose through the trajectory stage's TrajectoryPlanner (hint
+        validation, OMPL PathSimplifier shortcut on the FCL checker, time parameterisation from
+        the current velocity). When the planner gives no (valid) path hint, the A* runs here on a
+        lattice anchored at the start cell's centre, so that every node test is the map's O(1)
+        clearance lookup, and its path becomes the hint. */
     class TrajectoryStage
     {
     public:
@@ -36,10 +36,10 @@ namespace ompl_scope
 
     private:
         const MapValidityChecker &checker_;
-        ompl::base::SpaceInformationPtr si_;
+        VehicleLimits limits_;
         PointValidFn point_;
         SegmentValidFn segment_;
         PathSearch search_;
-        TimeParameterization timing_;
+        TrajectoryPlanner planner_;
     };
 }  // namespace ompl_scope
