@@ -73,6 +73,8 @@ namespace ompl_scope
         double wall_time_s{0};
         /** \brief Peak resident memory of the process (MB). */
         double peak_rss_mb{0};
+        /** \brief Turns in place the simulator made because the planner saw no target yet. */
+        std::size_t spins{0};
         /** \brief Areas blacklisted because goals kept circling them without progress. */
         std::size_t loiters{0};
         /** \brief Goals the trajectory stage could not reach (blacklisted). */

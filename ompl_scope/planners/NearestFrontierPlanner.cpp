@@ -20,8 +20,20 @@ namespace ompl_scope
     {
         const VehicleState &s = ctx.state;
         // Keep flying while the target cluster is alive and the vehicle is not yet there.
-        if (target_ >= 0 && ctx.frontier.find(target_) != nullptr && ctx.remaining_s > getReplanBeforeEnd())
-            return PlanResult{PlanResult::Status::Keep};
+        if (target_ >= 0 && ctx.remaining_s > getReplanBeforeEnd())
+        {
+            if (ctx.frontier.find(target_) != nullptr)
+                return PlanResult{PlanResult::Status::Keep};
+            // Clusters are re-made whenever their cells change: keep going while some cluster
+            // still offers a viewpoint at the goal, instead of flip-flopping between equals.
+            for (const auto &c : ctx.frontier.clusters())
+                for (const auto &vp : c.viewpoints)
+                    if ((vp.position - goal_).squaredNorm() < 0.25)
+                    {
+                        target_ = c.id;
+                        return PlanResult{PlanResult::Status::Keep};
+                    }
+        }
         target_ = -1;
 
         struct Candidate
@@ -65,6 +77,7 @@ namespace ompl_scope
         if (bestC == nullptr)
             return PlanResult{};
         target_ = bestC->cluster->id;
+        goal_ = bestC->vp->position;
         PlanResult r = PlanResult::makeGoal(bestC->vp->position, bestC->vp->yaw, target_);
         r.path = std::move(bestPath);
         return r;

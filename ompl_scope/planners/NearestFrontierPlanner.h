@@ -32,5 +32,6 @@ namespace ompl_scope
         double wDir_{1.5};
         double minDist_{0.75};
         int target_{-1};
+        Eigen::Vector3d goal_{0, 0, 0};
     };
 }  // namespace ompl_scope

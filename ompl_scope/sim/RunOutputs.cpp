@@ -112,6 +112,7 @@ namespace ompl_scope
         o << "  \"collisions\": " << r.collisions << ",\n";
         o << "  \"failed_goals\": " << r.failed_goals << ",\n";
         o << "  \"loiters\": " << r.loiters << ",\n";
+        o << "  \"spins\": " << r.spins << ",\n";
         o << "  \"wall_time_s\": " << num(r.wall_time_s) << ",\n";
         o << "  \"realtime_factor\": " << num(r.wall_time_s > 0 ? r.exploration_time_s / r.wall_time_s : 0) << ",\n";
         o << "  \"peak_rss_mb\": " << num(r.peak_rss_mb) << "\n";

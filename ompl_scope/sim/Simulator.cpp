@@ -42,6 +42,24 @@ namespace ompl_scope
             return t;
         }
 
+        /** A full turn in place at the yaw-rate limit: how any planner gets to look around when it
+            sees no target yet (e.g. it starts facing a wall). */
+        Trajectory spinAt(const TrajectorySample &s, double yawRate)
+        {
+            Trajectory t;
+            const double T = 2.0 * M_PI / yawRate;
+            for (int i = 0; i * t.dt() <= T + 1e-9; ++i)
+            {
+                TrajectorySample x;
+                x.t = i * t.dt();
+                x.p = s.p;
+                x.yaw = wrapAngle(s.yaw + yawRate * x.t);
+                x.yaw_rate = yawRate;
+                t.push_back(x);
+            }
+            return t;
+        }
+
         /** The vehicle flies `cur` and switches to `next` at its start time (perfect tracking). */
         struct Flight
         {
@@ -179,6 +197,8 @@ namespace ompl_scope
         bool haveGoal = false;
         Eigen::Vector3d goal = problem_.start;
         bool goalVisited = false;
+        bool spun = false;
+        double spinUntil = -1.0;
         std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
         double lastPlan = -1e9, busyUntil = 0.0, lastCharge = 0.05;
         double lastCoverage = 0.0, lastProgressT = 0.0;
@@ -290,7 +310,22 @@ namespace ompl_scope
                 lastCharge = charge;
                 lastPlan = t;
                 busyUntil = t + std::max(charge, lead);
-                if (pr.status == PlanResult::Status::NoTarget)
+                if (pr.status == PlanResult::Status::NoTarget && t < spinUntil)
+                {
+                    // Still turning in place: keep looking.
+                }
+                else if (pr.status == PlanResult::Status::NoTarget && !spun && frontier_->frontierCells() > 0)
+                {
+                    // Nothing to target but frontier around: turn once in place and ask again.
+                    spun = true;
+                    flight.next = spinAt(flight.peek(t + lead), 0.99 * problem_.vehicle.yaw_rate_max);
+                    flight.nextStart = t + lead;
+                    flight.hasNext = true;
+                    spinUntil = t + lead + flight.next.duration();
+                    haveGoal = true;
+                    ++res.spins;
+                }
+                else if (pr.status == PlanResult::Status::NoTarget)
                 {
                     res.completed = true;
                     res.terminated_by = "no_reachable_frontier";
