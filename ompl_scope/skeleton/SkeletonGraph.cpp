@@ -21,6 +21,35 @@ namespace ompl_scope
         const int n = config_.downsample;
         coarseDims_ = Eigen::Vector3i((d.x() + n - 1) / n, (d.y() + n - 1) / n, (d.z() + n - 1) / n);
         bucket_ = std::max({config_.d_conn, config_.d_thr, 0.5});
+        spacing_ = std::max(config_.gvd ? 0.5 * config_.d_thr : config_.d_thr, source_.geometry().res);
+        const Eigen::Vector3d ext = d.cast<double>() * source_.geometry().res / spacing_;
+        spacingDims_ = Eigen::Vector3i((int)std::ceil(ext.x()) + 1, (int)std::ceil(ext.y()) + 1, (int)std::ceil(ext.z()) + 1);
+        spacingHead_.assign((std::size_t)spacingDims_.prod(), -1);
+    }
+
+    long SkeletonGraph::spacingBucket(const Eigen::Vector3d &p) const
+    {
+        const Eigen::Vector3d q = (p - source_.geometry().origin) / spacing_;
+        const Eigen::Vector3i c((int)std::floor(q.x()), (int)std::floor(q.y()), (int)std::floor(q.z()));
+        if ((c.array() < 0).any() || (c.array() >= spacingDims_.array()).any())
+            return -1;
+        return c.x() + (long)spacingDims_.x() * (c.y() + (long)spacingDims_.y() * c.z());
+    }
+
+    bool SkeletonGraph::nearNode(const Eigen::Vector3d &p, double r) const
+    {
+        // r <= spacing_: the 27 buckets around p hold every node within r.
+        const Eigen::Vector3d q = (p - source_.geometry().origin) / spacing_;
+        const Eigen::Vector3i c((int)std::floor(q.x()), (int)std::floor(q.y()), (int)std::floor(q.z()));
+        const double r2 = r * r;
+        for (int z = std::max(0, c.z() - 1); z <= std::min(spacingDims_.z() - 1, c.z() + 1); ++z)
+            for (int y = std::max(0, c.y() - 1); y <= std::min(spacingDims_.y() - 1, c.y() + 1); ++y)
+                for (int x = std::max(0, c.x() - 1); x <= std::min(spacingDims_.x() - 1, c.x() + 1); ++x)
+                    for (int id = spacingHead_[x + (std::size_t)spacingDims_.x() * (y + (std::size_t)spacingDims_.y() * z)];
+                         id >= 0; id = spacingNext_[id])
+                        if ((nodes_[id].position - p).squaredNorm() < r2)
+                            return true;
+        return false;
     }
 
     void SkeletonGraph::clear()
@@ -28,6 +57,8 @@ namespace ompl_scope
         nodes_.clear();
         buckets_.clear();
         freeIds_.clear();
+        std::fill(spacingHead_.begin(), spacingHead_.end(), -1);
+        spacingNext_.clear();
         removedIds_.clear();
         addedIds_.clear();
         alive_ = 0;
@@ -119,6 +150,12 @@ namespace ompl_scope
             id = (int)nodes_.size() - 1;
         }
         buckets_[bucketKey(p)].push_back(id);
+        if (spacingNext_.size() < nodes_.size())
+            spacingNext_.resize(nodes_.size(), -1);
+        const long sb = spacingBucket(p);
+        spacingNext_[id] = sb >= 0 ? spacingHead_[sb] : -1;
+        if (sb >= 0)
+            spacingHead_[sb] = id;
         ++alive_;
         addedIds_.push_back(id);
         return id;
@@ -138,6 +175,16 @@ namespace ompl_scope
             removeEdge(id, j);
         auto &b = buckets_[bucketKey(n.position)];
         b.erase(std::remove(b.begin(), b.end(), id), b.end());
+        const long sb = spacingBucket(n.position);
+        if (sb >= 0)
+        {
+            int *link = &spacingHead_[sb];
+            while (*link >= 0 && *link != id)
+                link = &spacingNext_[*link];
+            if (*link == id)
+                *link = spacingNext_[id];
+        }
+        spacingNext_[id] = -1;
         n.alive = false;
         --alive_;
         removedIds_.push_back(id);
@@ -272,14 +319,7 @@ namespace ompl_scope
         {
             const Cell cc(std::get<3>(c), std::get<2>(c), std::get<1>(c));
             const Eigen::Vector3d p = coarseCenter(cc);
-            bool nearOne = false;
-            for (int j : within(p, spacing))
-                if ((nodes_[j].position - p).norm() < spacing)
-                {
-                    nearOne = true;
-                    break;
-                }
-            if (!nearOne)
+            if (!nearNode(p, spacing))
                 addNode(cc, p, -std::get<0>(c));
         }
         // Kept edges near the change may have lost their free line (a free cell turned occupied).

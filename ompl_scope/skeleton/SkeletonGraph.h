@@ -125,6 +125,8 @@ namespace ompl_scope
         void removeEdge(int a, int b);
         void connect(int id, bool ignoreAngle);
         bool angleOk(int id, const Eigen::Vector3d &dir) const;
+        long spacingBucket(const Eigen::Vector3d &p) const;
+        bool nearNode(const Eigen::Vector3d &p, double r) const;
 
         const DistanceSource &source_;
         EdgeTest free_;
@@ -133,6 +135,11 @@ namespace ompl_scope
         double bucket_;
         std::vector<SkeletonNode> nodes_;
         std::unordered_map<long, std::vector<int>> buckets_;
+        // Dense d_thr grid (head per bucket, next per node id): the suppression test of every
+        // candidate reads 27 array slots instead of hashing 27 d_conn buckets.
+        double spacing_;
+        Eigen::Vector3i spacingDims_;
+        std::vector<int> spacingHead_, spacingNext_;
         std::vector<int> removedIds_, addedIds_, freeIds_;
         std::size_t nextStamp_{1};
         std::size_t alive_{0};

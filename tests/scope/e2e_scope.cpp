@@ -41,9 +41,12 @@ TEST(ScopeExplore, ProceduralMaze)
     const std::string s = slurp(out / "summary.json");
     EXPECT_NE(s.find("\"completed\": true"), std::string::npos) << s;
     EXPECT_EQ(number(s, "collisions"), 0.0);
-    // The maze's free volume is known at the end (most of the 11.2 x 11.2 x 3 m box), in bounded time.
+    EXPECT_NE(s.find("\"terminated_by\": \"no_reachable_frontier\""), std::string::npos) << s;
+    // The maze's free volume is known at the end (measured 362 of the 376 m^3 box), in bounded
+    // time (measured 52 s of simulated time with --deterministic; the bound leaves room for
+    // planner changes but fails on a stall or an oscillation, which run to the 240 s limit).
     EXPECT_GT(number(s, "coverage_m3"), 0.9 * 11.2 * 11.2 * 3.0);
-    EXPECT_LT(number(s, "exploration_time_s"), 200.0);
+    EXPECT_LT(number(s, "exploration_time_s"), 90.0);
     // SCOPE's stages are all recorded, and the skeleton graph is written as undirected GraphML.
     for (const char *st : {"\"skeleton\"", "\"regions\"", "\"pp\""})
         EXPECT_NE(s.find(st), std::string::npos) << st;
