@@ -30,8 +30,9 @@ find_package(Threads REQUIRED)
 
 # OMPL 1.5.2 exports variables, not a target: wrap them once here.
 add_library(ompl_scope_ompl INTERFACE)
-target_include_directories(ompl_scope_ompl SYSTEM INTERFACE ${OMPL_INCLUDE_DIRS})
-target_link_libraries(ompl_scope_ompl INTERFACE ${OMPL_LIBRARIES})
+# Installed, its interface is filled by ompl_scopeConfig.cmake from the user's find_package(ompl).
+target_include_directories(ompl_scope_ompl SYSTEM INTERFACE "$<BUILD_INTERFACE:${OMPL_INCLUDE_DIRS}>")
+target_link_libraries(ompl_scope_ompl INTERFACE "$<BUILD_INTERFACE:${OMPL_LIBRARIES}>")
 
 file(GLOB_RECURSE OMPL_SCOPE_SOURCES CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/ompl_scope/*.cpp)
 add_library(ompl_scope SHARED ${OMPL_SCOPE_SOURCES})
@@ -41,7 +42,7 @@ target_include_directories(ompl_scope PUBLIC
   $<INSTALL_INTERFACE:include>)
 target_include_directories(ompl_scope SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
 target_link_libraries(ompl_scope PUBLIC
-  ompl_scope_ompl fcl Eigen3::Eigen ${OCTOMAP_LIBRARIES} ${DYNAMICEDT3D_LIBRARIES}
+  ompl_scope_ompl fcl Eigen3::Eigen octomap octomath dynamicedt3d
   Threads::Threads
   PRIVATE yaml-cpp)
 target_compile_options(ompl_scope PRIVATE -Wall -Wextra)
@@ -104,6 +105,7 @@ if(OMPL_SCOPE_BUILD_TESTS)
     endif()
     gtest_discover_tests(${name} PROPERTIES LABELS ${labels} DISCOVERY_TIMEOUT 60)
   endforeach()
+  include(${CMAKE_SOURCE_DIR}/tests/api/headers.cmake)
 endif()
 
 include(GNUInstallDirs)
@@ -112,4 +114,22 @@ install(TARGETS ompl_scope ompl_scope_ompl EXPORT ompl_scopeTargets
   ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
   RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(DIRECTORY ompl_scope/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ompl_scope
-  FILES_MATCHING PATTERN "*.h")
+  FILES_MATCHING PATTERN "*.h" PATTERN "detail" EXCLUDE PATTERN "cmake" EXCLUDE)  # detail/: private
+
+# Executables, and a CMake package: find_package(ompl_scope) + ompl_scope::ompl_scope
+# (see tests/downstream for a user project built against an install).
+foreach(src ${OMPL_SCOPE_TOOLS})
+  get_filename_component(name ${src} NAME_WE)
+  set_target_properties(${name} PROPERTIES INSTALL_RPATH "$ORIGIN/../${CMAKE_INSTALL_LIBDIR}")
+  install(TARGETS ${name} RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endforeach()
+include(CMakePackageConfigHelpers)
+set(OMPL_SCOPE_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/ompl_scope)
+install(EXPORT ompl_scopeTargets NAMESPACE ompl_scope:: DESTINATION ${OMPL_SCOPE_CMAKE_DIR})
+configure_package_config_file(${CMAKE_SOURCE_DIR}/ompl_scope/cmake/ompl_scopeConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/ompl_scopeConfig.cmake INSTALL_DESTINATION ${OMPL_SCOPE_CMAKE_DIR}
+  PATH_VARS CMAKE_INSTALL_INCLUDEDIR)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ompl_scopeConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ompl_scopeConfig.cmake ${CMAKE_BINARY_DIR}/ompl_scopeConfigVersion.cmake
+  DESTINATION ${OMPL_SCOPE_CMAKE_DIR})
