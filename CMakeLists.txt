@@ -40,7 +40,7 @@ add_library(ompl_scope::ompl_scope ALIAS ompl_scope)
 target_include_directories(ompl_scope PUBLIC
   $<BUILD_INTERFACE:${CMAKE_SOURCE_DIR}>
   $<INSTALL_INTERFACE:include>)
-target_include_directories(ompl_scope SYSTEM PUBLIC ${OCTOMAP_INCLUDE_DIRS} ${DYNAMICEDT3D_INCLUDE_DIRS})
+target_include_directories(ompl_scope SYSTEM PUBLIC "$<BUILD_INTERFACE:${OCTOMAP_INCLUDE_DIRS};${DYNAMICEDT3D_INCLUDE_DIRS}>")
 target_link_libraries(ompl_scope PUBLIC
   ompl_scope_ompl fcl Eigen3::Eigen octomap octomath dynamicedt3d
   Threads::Threads

@@ -33,7 +33,7 @@ int main(int argc, char **argv)
     const ompl_scope::ExplorationResult &r = setup.explorationPlanner()->lastResult();
     std::cout << "scope: status " << status.asString() << ", terminated_by " << r.terminated_by
               << ", coverage " << r.coverage_m3 << " of " << r.task_box_volume_m3 << " m^3, path length "
-              << r.path_length_m << " m, time " << r.exploration_time_s << " s, collisions " << r.collisions << "\n";
+              << r.path_length_m << " m, time " << r.exploration_time_s << " s, collisions " << r.collisions << std::endl;
 
     // (b) Benchmark: planners are allocated by name on the setup's SpaceInformation.
     const ompl_scope::PlannerRegistry registry = ompl_scope::PlannerRegistry::builtin();
@@ -48,7 +48,7 @@ int main(int argc, char **argv)
         return 1;
     for (const auto &pl : benchmark.getRecordedExperimentData().planners)
         std::cout << "benchmark: " << pl.name << " runs " << pl.runs.size() << " solved "
-                  << (pl.runs.empty() ? "?" : pl.runs[0]["solved"]) << "\n";
+                  << (pl.runs.empty() ? "?" : pl.runs[0].at("solved BOOLEAN")) << "\n";
     std::cout << "benchmark log: " << log << "\n";
     return 0;
 }
