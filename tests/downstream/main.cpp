@@ -42,6 +42,7 @@ int main(int argc, char **argv)
     benchmark.addPlannerAllocator(registry.allocator("fuel"));
     ompl::tools::Benchmark::Request request(600.0, 8192.0, 1);
     request.displayProgress = false;
+    request.saveConsoleOutput = false;  // otherwise Benchmark writes <host>_<date>.console into the cwd
     request.simplify = false;  // the flown path is the result; do not rewrite it
     benchmark.benchmark(request);
     if (!benchmark.saveResultsToFile(log.c_str()))
