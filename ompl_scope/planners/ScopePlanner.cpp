@@ -142,8 +142,12 @@ namespace ompl_scope
             else if (!ctx.changes.box.empty())
             {
                 // The ESDF changes up to its saturation distance beyond the changed cells.
-                const int m = (int)std::ceil(ctx.esdf->maxDistance() / ctx.map.geometry().res) + 1;
-                graph_->update(ctx.changes.box.inflated(Cell::Constant(m)).clipped(ctx.map.geometry()));
+                const GridGeometry &g = ctx.map.geometry();
+                const int m = (int)std::ceil(ctx.esdf->maxDistance() / g.res) + 1;
+                // Edges only break where a cell changed, within the vehicle radius of the segment.
+                const int r = (int)std::ceil(ctx.problem.vehicle.radius / g.res) + 1;
+                graph_->update(ctx.changes.box.inflated(Cell::Constant(m)).clipped(g),
+                               ctx.changes.box.inflated(Cell::Constant(r)).clipped(g));
             }
             assign_->update(*graph_, ctx.frontier);
             for (int id : assign_->activatedIds())

@@ -257,7 +257,7 @@ namespace ompl_scope
         update(all);
     }
 
-    void SkeletonGraph::update(const CellBox &box)
+    void SkeletonGraph::update(const CellBox &box, const CellBox &edgeBox)
     {
         removedIds_.clear();
         addedIds_.clear();
@@ -324,15 +324,38 @@ namespace ompl_scope
         }
         // Kept edges near the change may have lost their free line (a free cell turned occupied).
         const GridGeometry &g = source_.geometry();
-        const Eigen::Vector3d lo = g.center(box.min), hi = g.center(box.max);
-        for (int id = 0; id < (int)nodes_.size(); ++id)
+        const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.res);
+        const Eigen::Vector3d lo = g.center(edgeBox.min) - half, hi = g.center(edgeBox.max) + half;
+        // Slab test: does segment a-b pass through [lo, hi]? (most edges whose AABB overlaps miss it)
+        auto crosses = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+            double t0 = 0.0, t1 = 1.0;
+            for (int k = 0; k < 3; ++k)
+            {
+                const double d = b[k] - a[k];
+                if (std::abs(d) < 1e-12)
+                {
+                    if (a[k] < lo[k] || a[k] > hi[k])
+                        return false;
+                    continue;
+                }
+                double u0 = (lo[k] - a[k]) / d, u1 = (hi[k] - a[k]) / d;
+                if (u0 > u1)
+                    std::swap(u0, u1);
+                t0 = std::max(t0, u0);
+                t1 = std::min(t1, u1);
+                if (t0 > t1)
+                    return false;
+            }
+            return true;
+        };
+        for (int id = 0; !edgeBox.empty() && id < (int)nodes_.size(); ++id)
             if (nodes_[id].alive)
                 for (int j : std::vector<int>(nodes_[id].adj))
                 {
                     if (j < id)
                         continue;
                     const Eigen::Vector3d a = nodes_[id].position, b = nodes_[j].position;
-                    if ((a.cwiseMax(b).array() < lo.array()).any() || (a.cwiseMin(b).array() > hi.array()).any())
+                    if (!crosses(a, b))
                         continue;
                     if (!free_(a, b))
                     {

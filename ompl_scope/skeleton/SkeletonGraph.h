@@ -86,7 +86,11 @@ namespace ompl_scope
         /** \brief Drops everything. */
         void clear();
         /** \brief Incremental update after the field changed inside box (fine cells, inclusive). */
-        void update(const CellBox &box);
+        void update(const CellBox &box) { update(box, box); }
+        /** \brief As update(box), but kept edges are re-tested only where they cross edgeBox (the
+            cells whose occupancy changed, inflated by the edge test's reach): the field changes far
+            beyond the changed cells, a straight-line test does not. */
+        void update(const CellBox &box, const CellBox &edgeBox);
         /** \brief Full rebuild over the whole grid. */
         void rebuild();
 
