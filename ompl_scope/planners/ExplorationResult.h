@@ -59,6 +59,8 @@ namespace ompl_scope
         std::size_t iterations{0};
         /** \brief Planning time per iteration (ms, the planner's stages + trajectory). */
         std::vector<double> planning_ms;
+        /** \brief Planning time of the iterations that planned anew (not Keep answers) (ms). */
+        std::vector<double> replan_ms;
         /** \brief Whole cycle per iteration (ms, mapping and frontier detection included). */
         std::vector<double> total_ms;
         /** \brief Sum over iterations of each stage (ms), and the count of iterations it ran in. */

@@ -81,6 +81,9 @@ namespace ompl_scope
         o << "  \"task_box_volume_m3\": " << num(r.task_box_volume_m3) << ",\n";
         o << "  \"iterations\": " << r.iterations << ",\n";
         o << "  \"planning_ms\": " << stats(SeriesStats::of(r.planning_ms), true) << ",\n";
+        // Keep answers are cheap: the iterations that planned anew, separately.
+        o << "  \"replans\": " << r.replan_ms.size() << ",\n";
+        o << "  \"replan_ms\": " << stats(SeriesStats::of(r.replan_ms), true) << ",\n";
         o << "  \"total_ms\": " << stats(SeriesStats::of(r.total_ms), false) << ",\n";
         o << "  \"stage_ms\": {";
         bool first = true;

@@ -299,6 +299,8 @@ namespace ompl_scope
                 }
                 const double wallMs = msSince(tPlan);
                 res.planning_ms.push_back(wallMs);
+                if (pr.status != PlanResult::Status::Keep)
+                    res.replan_ms.push_back(wallMs);
                 res.total_ms.push_back(wallMs + mappingMs + frontierMs);
                 for (const auto &kv : timer.stages())
                 {
