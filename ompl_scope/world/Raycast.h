@@ -8,6 +8,36 @@
 
 namespace ompl_scope
 {
+    namespace detail
+    {
+        /** Amanatides & Woo set-up for the ray a + t d starting in cell c: per-axis step, the t of
+            the first boundary crossing and the t between crossings. */
+        inline void initDda(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &d, const Cell &c,
+                            int step[3], double tMax[3], double tDelta[3])
+        {
+            for (int i = 0; i < 3; ++i)
+            {
+                if (d[i] > 0)
+                {
+                    step[i] = 1;
+                    tDelta[i] = g.res / d[i];
+                    tMax[i] = (g.origin[i] + (c[i] + 1) * g.res - a[i]) / d[i];
+                }
+                else if (d[i] < 0)
+                {
+                    step[i] = -1;
+                    tDelta[i] = -g.res / d[i];
+                    tMax[i] = (g.origin[i] + c[i] * g.res - a[i]) / d[i];
+                }
+                else
+                {
+                    step[i] = 0;
+                    tDelta[i] = tMax[i] = std::numeric_limits<double>::infinity();
+                }
+            }
+        }
+    }  // namespace detail
+
     /** \brief Visits, in order, every cell the segment a-b passes through (a's cell first, b's last),
         calling visit(const Cell&) -> bool; stops early when visit returns false. Cells outside the
         grid are visited too: the caller decides what they mean. Returns false if stopped early. */
@@ -19,26 +49,7 @@ namespace ompl_scope
         const Eigen::Vector3d d = b - a;
         int step[3];
         double tMax[3], tDelta[3];
-        for (int i = 0; i < 3; ++i)
-        {
-            if (d[i] > 0)
-            {
-                step[i] = 1;
-                tDelta[i] = g.res / d[i];
-                tMax[i] = (g.origin[i] + (c[i] + 1) * g.res - a[i]) / d[i];
-            }
-            else if (d[i] < 0)
-            {
-                step[i] = -1;
-                tDelta[i] = -g.res / d[i];
-                tMax[i] = (g.origin[i] + c[i] * g.res - a[i]) / d[i];
-            }
-            else
-            {
-                step[i] = 0;
-                tDelta[i] = tMax[i] = std::numeric_limits<double>::infinity();
-            }
-        }
+        detail::initDda(g, a, d, c, step, tMax, tDelta);
         // The cell count bounds the loop even when rounding keeps us from hitting `last` exactly.
         int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
         while (true)
@@ -99,26 +110,7 @@ namespace ompl_scope
         const std::ptrdiff_t stride[3] = {1, (std::ptrdiff_t)g.dims.x(), (std::ptrdiff_t)g.dims.x() * g.dims.y()};
         int step[3];
         double tMax[3], tDelta[3];
-        for (int i = 0; i < 3; ++i)
-        {
-            if (d[i] > 0)
-            {
-                step[i] = 1;
-                tDelta[i] = g.res / d[i];
-                tMax[i] = (g.origin[i] + (c[i] + 1) * g.res - a[i]) / d[i];
-            }
-            else if (d[i] < 0)
-            {
-                step[i] = -1;
-                tDelta[i] = -g.res / d[i];
-                tMax[i] = (g.origin[i] + c[i] * g.res - a[i]) / d[i];
-            }
-            else
-            {
-                step[i] = 0;
-                tDelta[i] = tMax[i] = std::numeric_limits<double>::infinity();
-            }
-        }
+        detail::initDda(g, a, d, c, step, tMax, tDelta);
         std::size_t idx = g.index(c);
         int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
         while (true)
