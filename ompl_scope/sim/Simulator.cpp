@@ -9,6 +9,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <random>
 
 namespace ob = ompl::base;
 
@@ -201,6 +202,8 @@ namespace ompl_scope
         double spinUntil = -1.0;
         std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
         double lastPlan = -1e9, busyUntil = 0.0, lastCharge = 0.05;
+        // Own stream for the charged latency, so that it does not shift the sensor noise draws.
+        std::mt19937 latencyRng(options_.seed * 2654435761u + 12345u);
         double lastCoverage = 0.0, lastProgressT = 0.0;
         int consecutiveFailures = 0;
         bool inCollision = false;
@@ -269,8 +272,10 @@ namespace ompl_scope
                                  t - lastPlan >= planner.getReplanPeriod();
             if (t >= busyUntil && trigger)
             {
-                const double lead = options_.deterministic ? options_.deterministic_charge_s
-                                                           : std::clamp(1.5 * lastCharge, 0.05, 0.5);
+                const double fixedCharge =
+                    options_.deterministic_charge_s *
+                    (1.0 + options_.deterministic_jitter * (2.0 * ((latencyRng() >> 5) * (1.0 / 134217728.0)) - 1.0));
+                const double lead = options_.deterministic ? fixedCharge : std::clamp(1.5 * lastCharge, 0.05, 0.5);
                 const TrajectorySample s0 = flight.peek(t + lead);
                 VehicleState start;
                 start.position = s0.p;
@@ -308,7 +313,7 @@ namespace ompl_scope
                     acc.first += kv.second;
                     acc.second += 1;
                 }
-                const double charge = options_.deterministic ? options_.deterministic_charge_s : wallMs / 1000.0;
+                const double charge = options_.deterministic ? fixedCharge : wallMs / 1000.0;
                 lastCharge = charge;
                 lastPlan = t;
                 busyUntil = t + std::max(charge, lead);

@@ -23,9 +23,13 @@ namespace ompl_scope
         bool deterministic{false};
         /** \brief Planning time charged per iteration in deterministic mode (s). */
         double deterministic_charge_s{0.02};
+        /** \brief Seeded spread of that charge: each iteration charges deterministic_charge_s x
+            (1 + j u), u uniform in [-1, 1) from the run's seed, so that seeds give different
+            (but repeatable) runs as the varying latency of a real system does. 0 = fixed charge. */
+        double deterministic_jitter{0.5};
         /** \brief Simulated-time limit (s); <= 0 takes the problem's. */
         double time_limit_s{0.0};
-        /** \brief Seed of the sensor noise and of OMPL's simplifier. */
+        /** \brief Seed of the sensor noise, the charged-latency jitter and OMPL's simplifier. */
         std::uint32_t seed{1};
         /** \brief Radius around the start taken as observed at t = 0 (the vehicle sits in it). */
         double start_clear_radius{0.5};
