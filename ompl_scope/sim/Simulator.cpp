@@ -206,6 +206,8 @@ namespace ompl_scope
         std::mt19937 latencyRng(options_.seed * 2654435761u + 12345u);
         double lastCoverage = 0.0, lastProgressT = 0.0;
         int consecutiveFailures = 0;
+        int loiterStreak = 0;  // guard firings in a row without loiter_gain of coverage since the first
+        double loiterStreakCoverage = 0.0;
         bool inCollision = false;
         Eigen::Vector3d prevP = problem_.start;
         StageTimer timer;
@@ -372,7 +374,9 @@ namespace ompl_scope
                             flight.next = std::move(built->trajectory);
                             flight.nextStart = switchAt;
                             flight.hasNext = true;
-                            if ((pr.goal - goal).norm() > 0.3)
+                            // Re-targeting a goal already reached counts too: a planner that
+                            // insists on one spot is the tightest loop of all.
+                            if ((pr.goal - goal).norm() > 0.3 || goalVisited)
                             {
                                 recentGoals.emplace_back(pr.goal, map_->coverage());
                                 if (loitering(recentGoals))
@@ -384,6 +388,16 @@ namespace ompl_scope
                                     blacklist_.add(m / (double)recentGoals.size(), options_.loiter_radius);
                                     ++res.loiters;
                                     recentGoals.clear();
+                                    if (loiterStreak > 0 && map_->coverage() - loiterStreakCoverage >= options_.loiter_gain)
+                                        loiterStreak = 0;
+                                    if (loiterStreak++ == 0)
+                                        loiterStreakCoverage = map_->coverage();
+                                    if (loiterStreak >= options_.max_loiters)
+                                    {
+                                        // Blacklisting did not break the loop: the planner ignores it.
+                                        res.terminated_by = "livelock";
+                                        break;
+                                    }
                                 }
                             }
                             goal = pr.goal;

@@ -36,12 +36,18 @@ namespace ompl_scope
         /** \brief End the run when coverage grows less than 0.1 m^3 for this long (s). */
         double no_progress_timeout_s{60.0};
         /** \brief Livelock guard: when this many consecutive goals lie within loiter_radius of
-            their mean and coverage grew less than loiter_gain over them, the area is blacklisted. */
+            their mean and coverage grew less than loiter_gain over them, the area is blacklisted.
+            A goal counts when it differs from the current one by more than 0.3 m, or when it
+            repeats a goal the vehicle has already reached and sensed from. */
         int loiter_goals{6};
         /** \brief Radius of a loitering area (m). */
         double loiter_radius{1.5};
         /** \brief Coverage gain (m^3) that counts as progress over loiter_goals goals. */
         double loiter_gain{2.0};
+        /** \brief End the run as a livelock when the guard fires this many times in a row with less
+            than loiter_gain of coverage gained since the first of them (the planner ignores the
+            blacklisted area and keeps coming back). */
+        int max_loiters{3};
         /** \brief End the run after this many consecutive failed goals. */
         int max_consecutive_failures{40};
         /** \brief Shared frontier settings. */
