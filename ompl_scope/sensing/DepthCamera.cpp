@@ -59,10 +59,13 @@ namespace ompl_scope
             maskOf_ = &truth;
         }
         DepthFrame f;
-        Eigen::Vector3d p = pIn;
+        // Rays are cast from the true pose; the frame reports the pose the map believes (the true
+        // one plus the jitter) and its hits shifted with it, as a pose estimate's error does.
+        const Eigen::Vector3d p = pIn;
+        Eigen::Vector3d poseError = Eigen::Vector3d::Zero();
         if (config_.pose_jitter > 0)
-            p += config_.pose_jitter * Eigen::Vector3d(gaussian(rng_), gaussian(rng_), gaussian(rng_));
-        f.origin = p;
+            poseError = config_.pose_jitter * Eigen::Vector3d(gaussian(rng_), gaussian(rng_), gaussian(rng_));
+        f.origin = p + poseError;
         f.ends.reserve(dirs_.size());
         f.hit.reserve(dirs_.size());
         const double cy = std::cos(yaw), sy = std::sin(yaw);
@@ -126,7 +129,7 @@ namespace ompl_scope
                 }
                 end = p + d * std::max(0.0, tMax);
             }
-            f.ends.push_back(end.cast<float>());
+            f.ends.push_back((end + poseError).cast<float>());
             f.hit.push_back(hit ? 1 : 0);
         }
         return f;
