@@ -97,9 +97,4 @@ namespace ompl_scope
         /** \brief The world-frame mesh (empty for point clouds and OctoMaps). */
         TriangleMesh mesh;
     };
-
-    /** \brief Free cells of truth inside box that are 6-connected to start through free cells
-        whose centres are at least clearance from every occupied cell centre, times cell volume. */
-    double reachableFreeVolume(const TruthGrid &truth, const Box3 &box, const Eigen::Vector3d &start,
-                               double clearance);
 }  // namespace ompl_scope

@@ -1,6 +1,7 @@
 /* Problem files: every shipped problem loads and builds; bad input is refused naming file and key. */
 #include "ompl_scope/util/Error.h"
 #include "ompl_scope/world/Problem.h"
+#include "ompl_scope/world/Observability.h"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>

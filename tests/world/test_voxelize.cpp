@@ -1,6 +1,7 @@
 /* Tests of the truth grid: voxelisation, dilation, ray-proofness, reachable free volume. */
 #include "ompl_scope/world/Loaders.h"
 #include "ompl_scope/world/Scene.h"
+#include "ompl_scope/world/Observability.h"
 
 #include <Eigen/Geometry>
 #include <gtest/gtest.h>
