@@ -1,6 +1,7 @@
 /* ompl_scope_benchmark: planner comparison studies on ompl::tools::Benchmark, one child process
    per run, OMPL logs + results.db + Table I + figures. See benchmarks/README.md. */
 #include "harness/Assemble.h"
+#include "harness/Cli.h"
 #include "harness/RunOne.h"
 #include "harness/Runner.h"
 #include "harness/Study.h"
@@ -30,14 +31,7 @@ namespace
         "         [--oracle-cache DIR] [--no-figures] [--run-timeout S]\n"
         "       ompl_scope_benchmark --merge DIR... --out DIR [--no-figures]\n";
 
-    double number(const std::string &flag, const std::string &v)
-    {
-        char *end = nullptr;
-        const double d = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !std::isfinite(d))
-            throw InputError("command line", flag, "expected a number, got '" + v + "'");
-        return d;
-    }
+    double number(const std::string &flag, const std::string &v) { return cliNumber(flag, v); }
 
     std::string selfPath()
     {

@@ -1,6 +1,7 @@
 /* ompl_scope_explore: one exploration run of one planner on one problem. */
 #include "ompl_scope/sim/ExplorationSetup.h"
 #include "ompl_scope/sim/RunOutputs.h"
+#include "harness/Cli.h"
 #include "ompl_scope/util/Error.h"
 
 #include <ompl/util/Console.h>
@@ -27,15 +28,6 @@ namespace
         std::vector<std::string> params;
     };
 
-    double parseNumber(const std::string &flag, const std::string &v)
-    {
-        char *end = nullptr;
-        const double d = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !std::isfinite(d))
-            throw ompl_scope::InputError("command line", flag, "expected a number, got '" + v + "'");
-        return d;
-    }
-
     Args parse(int argc, char **argv)
     {
         Args a;
@@ -57,7 +49,7 @@ namespace
                 a.out = value();
             else if (f == "--seed")
             {
-                const double s = parseNumber(f, value());
+                const double s = ompl_scope::harness::cliNumber(f, value());
                 if (s < 0 || s > 4294967295.0 || s != (double)(std::uint32_t)s)
                     throw ompl_scope::InputError("command line", f, "expected an integer in [0, 2^32)");
                 a.seed = (std::uint32_t)s;
@@ -66,7 +58,7 @@ namespace
                 a.deterministic = true;
             else if (f == "--time-limit")
             {
-                a.timeLimit = parseNumber(f, value());
+                a.timeLimit = ompl_scope::harness::cliNumber(f, value());
                 if (a.timeLimit <= 0)
                     throw ompl_scope::InputError("command line", f, "expected a positive number of seconds");
             }
@@ -89,8 +81,7 @@ namespace
 int main(int argc, char **argv)
 {
     using namespace ompl_scope;
-    try
-    {
+    return harness::guardedMain("ompl_scope_explore", [&]() {
         const Args a = parse(argc, argv);
         ompl::RNG::setSeed(a.seed == 0 ? 1 : a.seed);  // before any RNG exists
         ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
@@ -116,15 +107,5 @@ int main(int argc, char **argv)
         writeRunOutputs(a.out, info, r, setup.simulator(), *ep);
         std::printf("%s", summaryJson(info, r).c_str());
         return 0;
-    }
-    catch (const InputError &e)
-    {
-        std::fprintf(stderr, "ompl_scope_explore: %s\n", e.what());
-        return 2;
-    }
-    catch (const std::exception &e)
-    {
-        std::fprintf(stderr, "ompl_scope_explore: internal error: %s\n", e.what());
-        return 1;
-    }
+    });
 }

@@ -1,5 +1,5 @@
 /* ompl_scope_scene_info: what of a problem's task box the truth lets any planner reach and see. */
-#include "ompl_scope/util/Error.h"
+#include "harness/Cli.h"
 #include "ompl_scope/world/Observability.h"
 #include "ompl_scope/world/Problem.h"
 
@@ -20,9 +20,8 @@ namespace
 
     double positive(const std::string &flag, const std::string &v)
     {
-        char *end = nullptr;
-        const double d = std::strtod(v.c_str(), &end);
-        if (v.empty() || *end != '\0' || !(d > 0) || !std::isfinite(d))
+        const double d = ompl_scope::harness::cliNumber(flag, v);
+        if (!(d > 0))
             throw ompl_scope::InputError("command line", flag, "expected a positive number, got '" + v + "'");
         return d;
     }
@@ -31,8 +30,7 @@ namespace
 int main(int argc, char **argv)
 {
     using namespace ompl_scope;
-    try
-    {
+    return harness::guardedMain("ompl_scope_scene_info", [&]() {
         std::string problemFile, maps;
         ObservabilityOptions o;
         for (int i = 1; i < argc; ++i)
@@ -75,15 +73,5 @@ int main(int argc, char **argv)
                     p.name.c_str(), r.task_box_m3, r.occupied_m3, r.free_m3, r.reachable_free_m3, r.observable_m3,
                     r.viewpoints, o.viewpoints_in_task_box ? "true" : "false", o.spacing, o.angle_step_deg);
         return 0;
-    }
-    catch (const InputError &e)
-    {
-        std::fprintf(stderr, "ompl_scope_scene_info: %s\n", e.what());
-        return 2;
-    }
-    catch (const std::exception &e)
-    {
-        std::fprintf(stderr, "ompl_scope_scene_info: internal error: %s\n", e.what());
-        return 1;
-    }
+    });
 }
