@@ -40,6 +40,11 @@ namespace ompl_scope
                 run["planning_ms_std REAL"] = num(plan.std);
                 run["planning_ms_p95 REAL"] = num(plan.p95);
                 run["planning_ms_max REAL"] = num(plan.max);
+                // Iterations that planned anew (without the planner's Keep answers).
+                const SeriesStats replan = SeriesStats::of(r.replan_ms);
+                run["replans INTEGER"] = std::to_string(r.replan_ms.size());
+                run["replan_ms_mean REAL"] = num(replan.mean);
+                run["replan_ms_p95 REAL"] = num(replan.p95);
                 run["total_ms_mean REAL"] = num(total.mean);
                 for (const auto &kv : r.stage_ms)
                     run["stage_" + sqlName(kv.first) + "_ms REAL"] = num(r.iterations ? kv.second.first / r.iterations : 0.0);
