@@ -108,6 +108,36 @@ if(OMPL_SCOPE_BUILD_TESTS)
   include(${CMAKE_SOURCE_DIR}/tests/api/headers.cmake)
 endif()
 
+# ---- Fuzzing (tests/fuzz, see its README) ----------------------------------------------------
+# Each tests/fuzz/fuzz_<target>.cpp defines ompl_scope::fuzz::<target>::fuzzOne. The normal build
+# compiles them into the replay test test_fuzz_regressions; OMPL_SCOPE_FUZZ=ON (clang only) makes
+# each one a libFuzzer executable fuzz_<target>, with the library instrumented (ASan + UBSan).
+option(OMPL_SCOPE_FUZZ "Build the libFuzzer targets of tests/fuzz (needs clang)" OFF)
+file(GLOB OMPL_SCOPE_FUZZ_TARGETS CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/fuzz/fuzz_*.cpp)
+if(TARGET test_fuzz_regressions)
+  target_sources(test_fuzz_regressions PRIVATE ${OMPL_SCOPE_FUZZ_TARGETS})
+endif()
+if(OMPL_SCOPE_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "OMPL_SCOPE_FUZZ needs clang: configure with -DCMAKE_CXX_COMPILER=clang++")
+  endif()
+  set(OMPL_SCOPE_FUZZ_SAN -fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  target_compile_options(ompl_scope PRIVATE -fsanitize=fuzzer-no-link ${OMPL_SCOPE_FUZZ_SAN})
+  target_link_options(ompl_scope PUBLIC -fsanitize=address,undefined)
+  foreach(src ${OMPL_SCOPE_FUZZ_TARGETS})
+    get_filename_component(name ${src} NAME_WE)
+    add_executable(${name} ${src})
+    target_compile_definitions(${name} PRIVATE OMPL_SCOPE_LIBFUZZER)
+    target_compile_options(${name} PRIVATE -fsanitize=fuzzer ${OMPL_SCOPE_FUZZ_SAN})
+    target_link_options(${name} PRIVATE -fsanitize=fuzzer)
+    target_link_libraries(${name} PRIVATE ompl_scope)
+  endforeach()
+  # Writes .bt/.ot seeds from a point cloud (run_fuzzers.sh builds the octomap corpus with it).
+  add_executable(fuzz_octomap_seed ${CMAKE_SOURCE_DIR}/tests/fuzz/tools/octomap_seed.cpp)
+  target_link_libraries(fuzz_octomap_seed PRIVATE ompl_scope)
+endif()
+# ---- end fuzzing ------------------------------------------------------------------------------
+
 include(GNUInstallDirs)
 install(TARGETS ompl_scope ompl_scope_ompl EXPORT ompl_scopeTargets
   LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}

@@ -1,0 +1,11 @@
+NAME : euc_small
+COMMENT : five points
+TYPE : TSP
+DIMENSION : 5
+EDGE_WEIGHT_TYPE : EUC_2D
+NODE_COORD_SECTION
+1 0 0
+2 3 4
+3 -1.5 2.25
+5 10 0
+4 6e1 1e-2
