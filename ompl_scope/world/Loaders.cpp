@@ -1,11 +1,10 @@
-/* ompl_scope: STL, PCD, OctoMap and EPEE-yaml readers. Every failure is an InputError that
-   names the file, where in it, and what was expected. */
+/* ompl_scope: STL and EPEE-yaml readers (PCD: LoadPcd.cpp, OctoMap: LoadOctomap.cpp). Every
+   failure is an InputError that names the file, where in it, and what was expected. */
 #include "ompl_scope/world/Loaders.h"
 
 #include "ompl_scope/util/Error.h"
 #include "ompl_scope/world/detail/TextScanner.h"
 
-#include <octomap/OcTree.h>
 #include <yaml-cpp/yaml.h>
 
 #include <Eigen/Dense>
@@ -182,29 +181,6 @@ namespace ompl_scope
         if (mesh.triangles.empty())
             throw InputError(path, "triangle count", "the file holds no triangles; expected at least one");
         return mesh;
-    }
-
-    std::shared_ptr<octomap::OcTree> loadOctomap(const std::string &path)
-    {
-        detail::readWholeFile(path);  // a clear error for a missing file before OctoMap's own
-        const std::string ext = path.size() >= 3 ? path.substr(path.size() - 3) : "";
-        if (iequals(ext, ".bt"))
-        {
-            auto tree = std::make_shared<octomap::OcTree>(0.1);  // readBinary sets the resolution
-            if (!tree->readBinary(path))
-                throw InputError(path, "", "not a readable OctoMap binary (.bt) file");
-            return tree;
-        }
-        if (!iequals(ext, ".ot"))
-            throw InputError(path, "", "unknown OctoMap extension; expected .bt or .ot");
-        std::unique_ptr<octomap::AbstractOcTree> any(octomap::AbstractOcTree::read(path));
-        if (!any)
-            throw InputError(path, "", "not a readable OctoMap (.ot) file");
-        auto *tree = dynamic_cast<octomap::OcTree *>(any.get());
-        if (!tree)
-            throw InputError(path, "", "holds an octree of type '" + any->getTreeType() + "'; expected OcTree");
-        any.release();
-        return std::shared_ptr<octomap::OcTree>(tree);
     }
 
     SceneTransform loadEpeeTransform(const std::string &path)

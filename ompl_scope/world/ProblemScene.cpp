@@ -25,25 +25,46 @@ namespace ompl_scope
         }
 
         /** Occupied leaves of an OctoMap as points at the map resolution (a pruned leaf can be
-            larger than one cell, so it is sampled on the cell lattice). */
-        std::vector<Eigen::Vector3d> octomapPoints(const octomap::OcTree &tree, double res)
+            larger than one cell, so it is sampled on the cell lattice). Only the part of a leaf
+            inside clip (the map bounds in the tree's frame) is sampled: a pruned leaf near the
+            root spans kilometres, which would be ~1e13 points. */
+        std::vector<Eigen::Vector3d> octomapPoints(const octomap::OcTree &tree, double res, const Box3 &clip)
         {
             std::vector<Eigen::Vector3d> pts;
             for (auto it = tree.begin_leafs(), end = tree.end_leafs(); it != end; ++it)
             {
                 if (!tree.isNodeOccupied(*it))
                     continue;
-                Eigen::Vector3d c(it.getX(), it.getY(), it.getZ());
-                double size = it.getSize();
-                int n = std::max(1, (int)std::ceil(size / res - 1e-9));
-                double step = size / n;
-                Eigen::Vector3d lo = c - Eigen::Vector3d::Constant(size / 2 - step / 2);
-                for (int i = 0; i < n; ++i)
-                    for (int j = 0; j < n; ++j)
-                        for (int k = 0; k < n; ++k)
-                            pts.push_back(lo + step * Eigen::Vector3d(i, j, k));
+                const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ()), half = Eigen::Vector3d::Constant(it.getSize() / 2);
+                const Eigen::Vector3d lo = (c - half).cwiseMax(clip.min), hi = (c + half).cwiseMin(clip.max);
+                if ((hi.array() < lo.array()).any())
+                    continue;
+                Eigen::Vector3i n;
+                for (int a = 0; a < 3; ++a)
+                    n[a] = std::max(1, (int)std::ceil((hi[a] - lo[a]) / res - 1e-9));
+                const Eigen::Vector3d step = (hi - lo).cwiseQuotient(n.cast<double>());
+                for (int i = 0; i < n.x(); ++i)
+                    for (int j = 0; j < n.y(); ++j)
+                        for (int k = 0; k < n.z(); ++k)
+                            pts.push_back(lo + step.cwiseProduct(Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5)));
             }
             return pts;
+        }
+
+        /** Axis-aligned box of the map bounds in the scene file's frame (inverse of toWorld). */
+        Box3 boundsInSceneFrame(const Box3 &world, const SceneTransform &tf)
+        {
+            Box3 b{Eigen::Vector3d::Constant(std::numeric_limits<double>::infinity()),
+                   Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
+            for (int k = 0; k < 8; ++k)
+            {
+                const Eigen::Vector3d w((k & 1) ? world.max.x() : world.min.x(), (k & 2) ? world.max.y() : world.min.y(),
+                                        (k & 4) ? world.max.z() : world.min.z());
+                const Eigen::Vector3d m = (tf.T_m_w.topLeftCorner<3, 3>() * w + tf.T_m_w.topRightCorner<3, 1>()) / tf.scale;
+                b.min = b.min.cwiseMin(m);
+                b.max = b.max.cwiseMax(m);
+            }
+            return b;
         }
 
         /** Nearest occupied cell whose box the sphere (p, r) touches, if any. */
@@ -116,7 +137,8 @@ namespace ompl_scope
                 if (ext == ".pcd")
                     pts = loadPcd(src.file);
                 else if (ext == ".bt" || ext == ".ot")
-                    pts = octomapPoints(*loadOctomap(src.file), problem.resolution);
+                    pts = octomapPoints(*loadOctomap(src.file), problem.resolution,
+                                        boundsInSceneFrame(problem.map_bounds, tf));
                 else
                     throw InputError(problem.path, "scene.file", "unsupported file type '" + ext + "'");
                 for (Eigen::Vector3d &p : pts)
