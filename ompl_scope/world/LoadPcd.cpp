@@ -36,8 +36,9 @@ namespace ompl_scope
         {
             char *e = nullptr;
             const long long v = std::strtoll(tok.c_str(), &e, 10);
-            if (tok.empty() || e != tok.c_str() + tok.size() || v < 0)
-                throw InputError(path, key, "expected a non-negative integer, found '" + tok + "'");
+            // The cap keeps WIDTH * HEIGHT and the record arithmetic far from overflow.
+            if (tok.empty() || e != tok.c_str() + tok.size() || v < 0 || v > 1000000000LL)
+                throw InputError(path, key, "expected an integer in [0, 1e9], found '" + tok + "'");
             return v;
         }
 
@@ -68,7 +69,11 @@ namespace ompl_scope
                     std::vector<int> &dst = k == "SIZE" ? h.size : h.count;
                     dst.clear();
                     for (const std::string &t : v)
+                    {
                         dst.push_back((int)toCount(path, k, t));
+                        if (k == "SIZE" && dst.back() != 1 && dst.back() != 2 && dst.back() != 4 && dst.back() != 8)
+                            throw InputError(path, "SIZE", "expected 1, 2, 4 or 8 bytes, found '" + t + "'");
+                    }
                 }
                 else if (k == "TYPE")
                 {
@@ -136,9 +141,9 @@ namespace ompl_scope
         const PcdHeader h = readHeader(path, d);
 
         // Value slot (ascii) and byte offset (binary) of x, y, z within a record.
-        int slot[3] = {-1, -1, -1};
+        long long slot[3] = {-1, -1, -1};
         std::size_t offset[3] = {0, 0, 0};
-        int values = 0;
+        long long values = 0;  // COUNT <= 1e9 per field: beyond int
         std::size_t record = 0;
         for (std::size_t f = 0; f < h.fields.size(); ++f)
         {
@@ -158,7 +163,7 @@ namespace ompl_scope
                 throw InputError(path, "FIELDS", std::string("no '") + "xyz"[a] + "' field; expected float fields x y z");
 
         std::vector<Eigen::Vector3d> pts;
-        pts.reserve((std::size_t)h.points);
+        pts.reserve((std::size_t)std::min<long long>(h.points, (long long)d.size()));  // POINTS may lie
         auto badValue = [&](const std::string &where, int a) {
             return InputError(path, where, std::string(1, "xyz"[a]) + " is not a finite number");
         };
@@ -175,7 +180,7 @@ namespace ompl_scope
                                                          std::to_string(i));
                 const int line = sc.line();
                 Eigen::Vector3d p = Eigen::Vector3d::Zero();
-                for (int v = 0; v < values; ++v)
+                for (long long v = 0; v < values; ++v)
                 {
                     if (!more || sc.line() != line)
                         throw InputError(path, "line " + std::to_string(line + h.dataLine - 1),
@@ -197,10 +202,11 @@ namespace ompl_scope
         }
         else if (h.data == "binary")
         {
-            const std::size_t need = (std::size_t)h.points * record;
-            if (d.size() - h.dataBegin < need)
+            // Divide rather than multiply: a lying POINTS must not overflow the size check.
+            if ((std::size_t)h.points > (d.size() - h.dataBegin) / record)
                 throw InputError(path, "DATA", "binary data holds " + std::to_string(d.size() - h.dataBegin) +
-                                                   " bytes; expected POINTS * record size = " + std::to_string(need));
+                                                   " bytes; expected POINTS * record size = " + std::to_string(h.points) +
+                                                   " * " + std::to_string(record));
             for (long long i = 0; i < h.points; ++i)
             {
                 const char *rec = d.data() + h.dataBegin + (std::size_t)i * record;
