@@ -129,8 +129,8 @@ namespace ompl_scope
                     if (inst.type != "TSP" && inst.type != "ATSP")
                         throw InputError(source, "TYPE", "expected TSP or ATSP, got '" + inst.type + "'");
                     const std::string &weights = need("EDGE_WEIGHT_TYPE");
-                    if (inst.costs.size() != n)
-                        inst.costs = CostMatrix(n);
+                    // The n x n matrix (3.2 GB at the largest n) is allocated only once the
+                    // data is read: a short file claiming a large DIMENSION must fail first.
                     if (key == "NODE_COORD_SECTION")
                     {
                         if (weights != "EUC_2D" && weights != "CEIL_2D")
@@ -148,6 +148,7 @@ namespace ompl_scope
                             y[(int)id - 1] = tokens.number("a y coordinate");
                             tokens.endRecord();
                         }
+                        inst.costs = CostMatrix(n);
                         for (int i = 0; i < n; ++i)
                             for (int j = 0; j < n; ++j)
                                 inst.costs(i, j) = i == j ? 0.0 : roundedDistance(x[i] - x[j], y[i] - y[j], weights == "CEIL_2D");
@@ -167,19 +168,25 @@ namespace ompl_scope
                                              "expected FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW, got '" + format + "'");
                         if (!full && inst.type == "ATSP")
                             throw InputError(source, "EDGE_WEIGHT_FORMAT", "ATSP needs FULL_MATRIX, got '" + format + "'");
-                        for (int i = 0; i < n; ++i)
-                        {
-                            const int from = full ? 0 : upper ? (diag ? i : i + 1) : 0;
-                            const int to = full ? n : upper ? n : (diag ? i + 1 : i);
-                            for (int j = from; j < to; ++j)
+                        auto entries = [&](auto &&visit) {
+                            for (int i = 0; i < n; ++i)
                             {
-                                const double w = tokens.number("an edge weight");
-                                inst.costs(i, j) = w;
-                                if (!full)
-                                    inst.costs(j, i) = w;
+                                const int from = full ? 0 : upper ? (diag ? i : i + 1) : 0;
+                                const int to = full ? n : upper ? n : (diag ? i + 1 : i);
+                                for (int j = from; j < to; ++j)
+                                    visit(i, j);
                             }
-                        }
+                        };
+                        std::vector<double> weightsRead;  // grows with the file, not with DIMENSION
+                        entries([&](int, int) { weightsRead.push_back(tokens.number("an edge weight")); });
                         tokens.endRecord();
+                        inst.costs = CostMatrix(n);
+                        std::size_t k = 0;
+                        entries([&](int i, int j) {
+                            inst.costs(i, j) = weightsRead[k++];
+                            if (!full)
+                                inst.costs(j, i) = inst.costs(i, j);
+                        });
                         for (int i = 0; i < n; ++i)
                             inst.costs(i, i) = 0.0;  // TSPLIB ATSP files put "infinity" there
                         if (inst.type == "TSP" && !inst.costs.isSymmetric(0.0))
