@@ -128,7 +128,7 @@ namespace ompl_scope
 
         SkeletonConfig sk_;
         RegionConfig reg_;
-        double isoThr_{0.55};
+        double isoThr_{0.4};
         int kStart_{3};
         double startRange_{5.0};
         double assignRange_{5.0};
