@@ -28,34 +28,94 @@ namespace ompl_scope
         /** \brief Writes falcon_iterations.csv (per full planning iteration). */
         void writeOutputs(const std::string &dir) const override;
 
-#define OMPL_SCOPE_FALCON_PARAM(Type, Name, member)         \
-    /** \brief Parameter Name (see Falcon.md). */            \
-    void set##Name(Type v) { member = v; }                   \
-    /** \brief Parameter Name (see Falcon.md). */            \
-    Type get##Name() const { return member; }
-        OMPL_SCOPE_FALCON_PARAM(double, CellSize, zoneCfg_.cell_size)
-        OMPL_SCOPE_FALCON_PARAM(int, Layers, zoneCfg_.layers)
-        OMPL_SCOPE_FALCON_PARAM(double, SliceZ, zoneCfg_.slice_z)
-        OMPL_SCOPE_FALCON_PARAM(int, CclStep, zoneCfg_.ccl_step)
-        OMPL_SCOPE_FALCON_PARAM(double, MinUnknownFraction, zoneCfg_.min_unknown_fraction)
-        OMPL_SCOPE_FALCON_PARAM(int, MaxZones, zoneCfg_.max_zones)
-        OMPL_SCOPE_FALCON_PARAM(double, SearchRadius, tourCfg_.radius)
-        OMPL_SCOPE_FALCON_PARAM(double, UnknownPenalty, tourCfg_.unknown_penalty)
-        OMPL_SCOPE_FALCON_PARAM(int, SopCpNodes, tourCfg_.sop_cp)
-        OMPL_SCOPE_FALCON_PARAM(int, SopFrontiers, tourCfg_.sop_frontiers)
-        OMPL_SCOPE_FALCON_PARAM(int, RefineNum, refineCfg_.clusters)
-        OMPL_SCOPE_FALCON_PARAM(double, RefineRadius, refineCfg_.radius)
-        OMPL_SCOPE_FALCON_PARAM(int, MaxViews, refineCfg_.views)
-        OMPL_SCOPE_FALCON_PARAM(double, ViewDecay, refineCfg_.decay)
-        OMPL_SCOPE_FALCON_PARAM(double, MinGoalDistance, refineCfg_.min_dist)
-        OMPL_SCOPE_FALCON_PARAM(double, YawAcceleration, yawAcc_)
-        OMPL_SCOPE_FALCON_PARAM(double, PeriodicReplan, periodic_)
-        OMPL_SCOPE_FALCON_PARAM(double, CoveredFraction, coveredFraction_)
-        OMPL_SCOPE_FALCON_PARAM(int, FreeExpansions, freeExp_)
-        OMPL_SCOPE_FALCON_PARAM(int, CoarseExpansions, coarseExp_)
-        OMPL_SCOPE_FALCON_PARAM(int, RefineExpansions, refineExp_)
-        OMPL_SCOPE_FALCON_PARAM(double, VisitedRadius, visitedRadius_)
-#undef OMPL_SCOPE_FALCON_PARAM
+        /** \brief Edge of the xy cells of the zone decomposition (m) (`cell_size`). */
+        void setCellSize(double v) { zoneCfg_.cell_size = v; }
+        /** \brief Edge of the xy cells of the zone decomposition (m) (`cell_size`). */
+        double getCellSize() const { return zoneCfg_.cell_size; }
+        /** \brief 0: zones labelled in the slice at slice_z; n: n z-layers labelled in 3-D (`layers`). */
+        void setLayers(int v) { zoneCfg_.layers = v; }
+        /** \brief 0: zones labelled in the slice at slice_z; n: n z-layers labelled in 3-D (`layers`). */
+        int getLayers() const { return zoneCfg_.layers; }
+        /** \brief Height of the labelled slice (m) (`slice_z`). */
+        void setSliceZ(double v) { zoneCfg_.slice_z = v; }
+        /** \brief Height of the labelled slice (m) (`slice_z`). */
+        double getSliceZ() const { return zoneCfg_.slice_z; }
+        /** \brief Voxel stride of the connected-component labelling (`ccl_step`). */
+        void setCclStep(int v) { zoneCfg_.ccl_step = v; }
+        /** \brief Voxel stride of the connected-component labelling (`ccl_step`). */
+        int getCclStep() const { return zoneCfg_.ccl_step; }
+        /** \brief An unknown zone needs this fraction of its cell's samples (`min_unknown_fraction`). */
+        void setMinUnknownFraction(double v) { zoneCfg_.min_unknown_fraction = v; }
+        /** \brief An unknown zone needs this fraction of its cell's samples (`min_unknown_fraction`). */
+        double getMinUnknownFraction() const { return zoneCfg_.min_unknown_fraction; }
+        /** \brief Most zones per cell (the largest) (`max_zones`). */
+        void setMaxZones(int v) { zoneCfg_.max_zones = v; }
+        /** \brief Most zones per cell (the largest) (`max_zones`). */
+        int getMaxZones() const { return zoneCfg_.max_zones; }
+        /** \brief Path-time costs within this distance, graph distance beyond (m) (`hybrid_search_radius`). */
+        void setSearchRadius(double v) { tourCfg_.radius = v; }
+        /** \brief Path-time costs within this distance, graph distance beyond (m) (`hybrid_search_radius`). */
+        double getSearchRadius() const { return tourCfg_.radius; }
+        /** \brief Cost factor of paths touching unknown space (`unknown_penalty`). */
+        void setUnknownPenalty(double v) { tourCfg_.unknown_penalty = v; }
+        /** \brief Cost factor of paths touching unknown space (`unknown_penalty`). */
+        double getUnknownPenalty() const { return tourCfg_.unknown_penalty; }
+        /** \brief Coverage-path zones in the local sequential ordering (`sop_cp_nodes`). */
+        void setSopCpNodes(int v) { tourCfg_.sop_cp = v; }
+        /** \brief Coverage-path zones in the local sequential ordering (`sop_cp_nodes`). */
+        int getSopCpNodes() const { return tourCfg_.sop_cp; }
+        /** \brief Most frontiers in the local sequential ordering (`sop_frontiers`). */
+        void setSopFrontiers(int v) { tourCfg_.sop_frontiers = v; }
+        /** \brief Most frontiers in the local sequential ordering (`sop_frontiers`). */
+        int getSopFrontiers() const { return tourCfg_.sop_frontiers; }
+        /** \brief Most clusters in the refinement (`refine_num`). */
+        void setRefineNum(int v) { refineCfg_.clusters = v; }
+        /** \brief Most clusters in the refinement (`refine_num`). */
+        int getRefineNum() const { return refineCfg_.clusters; }
+        /** \brief Refinement stops after a cluster farther than this, once 2 are in (m) (`refine_radius`). */
+        void setRefineRadius(double v) { refineCfg_.radius = v; }
+        /** \brief Refinement stops after a cluster farther than this, once 2 are in (m) (`refine_radius`). */
+        double getRefineRadius() const { return refineCfg_.radius; }
+        /** \brief Most viewpoints per refined cluster (`max_views`). */
+        void setMaxViews(int v) { refineCfg_.views = v; }
+        /** \brief Most viewpoints per refined cluster (`max_views`). */
+        int getMaxViews() const { return refineCfg_.views; }
+        /** \brief Refined viewpoints keep a gain above this fraction of the best (`view_decay`). */
+        void setViewDecay(double v) { refineCfg_.decay = v; }
+        /** \brief Refined viewpoints keep a gain above this fraction of the best (`view_decay`). */
+        double getViewDecay() const { return refineCfg_.decay; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m) (`min_goal_distance`). */
+        void setMinGoalDistance(double v) { refineCfg_.min_dist = v; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m) (`min_goal_distance`). */
+        double getMinGoalDistance() const { return refineCfg_.min_dist; }
+        /** \brief Yaw acceleration in the path-time cost (rad/s^2) (`yaw_acceleration`). */
+        void setYawAcceleration(double v) { yawAcc_ = v; }
+        /** \brief Yaw acceleration in the path-time cost (rad/s^2) (`yaw_acceleration`). */
+        double getYawAcceleration() const { return yawAcc_; }
+        /** \brief Full replan at least this often (s) (`periodic_replan`). */
+        void setPeriodicReplan(double v) { periodic_ = v; }
+        /** \brief Full replan at least this often (s) (`periodic_replan`). */
+        double getPeriodicReplan() const { return periodic_; }
+        /** \brief Loss of this fraction of the target cluster's cells triggers a replan (`covered_fraction`). */
+        void setCoveredFraction(double v) { coveredFraction_ = v; }
+        /** \brief Loss of this fraction of the target cluster's cells triggers a replan (`covered_fraction`). */
+        double getCoveredFraction() const { return coveredFraction_; }
+        /** \brief Expansion bound of the 0.3 m known-free search (`free_expansions`). */
+        void setFreeExpansions(int v) { freeExp_ = v; }
+        /** \brief Expansion bound of the 0.3 m known-free search (`free_expansions`). */
+        int getFreeExpansions() const { return freeExp_; }
+        /** \brief Expansion bound of the 1 m known-free search (`coarse_expansions`). */
+        void setCoarseExpansions(int v) { coarseExp_ = v; }
+        /** \brief Expansion bound of the 1 m known-free search (`coarse_expansions`). */
+        int getCoarseExpansions() const { return coarseExp_; }
+        /** \brief Expansion bound of each refinement edge search (`refine_expansions`). */
+        void setRefineExpansions(int v) { refineExp_ = v; }
+        /** \brief Expansion bound of each refinement edge search (`refine_expansions`). */
+        int getRefineExpansions() const { return refineExp_; }
+        /** \brief Viewpoints this close to a reached goal are not targeted again (m) (`visited_radius`). */
+        void setVisitedRadius(double v) { visitedRadius_ = v; }
+        /** \brief Viewpoints this close to a reached goal are not targeted again (m) (`visited_radius`). */
+        double getVisitedRadius() const { return visitedRadius_; }
 
     private:
         struct Record
