@@ -43,6 +43,7 @@ def main():
     rows = []
     for scene in sorted(exps):
         t_oracle = exps[scene].get("t_oracle")
+        observable = exps[scene].get("observable_volume")
         srs = [r for r in allruns if r["scene"] == scene]
         for planner in order_planners({r["planner"] for r in srs}):
             rs = [r for r in srs if r["planner"] == planner]
@@ -60,7 +61,10 @@ def main():
                              time_mean=t[0], time_std=t[1], compute_mean=c[0], compute_std=c[1],
                              speed_mean=v[0], speed_std=v[1], path_mean=p[0], path_std=p[1],
                              coverage_mean=cov[0], coverage_std=cov[1], t_over_oracle=ratio[0],
-                             t_over_oracle_std=ratio[1], t_oracle=t_oracle, collisions=coll))
+                             t_over_oracle_std=ratio[1], t_oracle=t_oracle, collisions=coll,
+                             observable=observable,
+                             coverage_of_observable=(100.0 * cov[0] / observable
+                                                     if observable and cov[0] is not None else None)))
     os.makedirs(outdir, exist_ok=True)
     keys = list(rows[0].keys()) if rows else []
     with open(os.path.join(outdir, "table.csv.tmp"), "w", newline="") as f:
@@ -70,21 +74,26 @@ def main():
             w.writerow({k: ("" if r[k] is None else r[k]) for k in keys})
     os.replace(os.path.join(outdir, "table.csv.tmp"), os.path.join(outdir, "table.csv"))
     lines = ["| scene | method | time (s) | compute (ms) | speed (m/s) | path (m) | coverage (m³) "
-             "| success | T / T_oracle |", "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| of observable (%) | success | T / T_oracle |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     last = None
     for r in rows:
         scene = r["scene"] if r["scene"] != last else ""
         if scene and r["t_oracle"]:
             scene += f" (T_oracle {r['t_oracle']:.1f} s)"
+        if scene and r["observable"]:
+            scene += f" (observable {r['observable']:.1f} m³)"
         last = r["scene"]
         lines.append(f"| {scene} | {r['method']} | {fmt(r['time_mean'], r['time_std'])} | "
                      f"{fmt(r['compute_mean'], r['compute_std'])} | {fmt(r['speed_mean'], r['speed_std'])} | "
                      f"{fmt(r['path_mean'], r['path_std'])} | {fmt(r['coverage_mean'], r['coverage_std'], 1)} | "
-                     f"{r['success']}/{r['runs']} | {fmt(r['t_over_oracle'], r['t_over_oracle_std'])} |")
+                     f"{fmt(r['coverage_of_observable'], None, 1)} | {r['success']}/{r['runs']} | {fmt(r['t_over_oracle'], r['t_over_oracle_std'])} |")
     notes = ("\nMean ± std over runs; compute = planning time per iteration (wall clock, pooled over "
              "iterations); success = exploration completed (no reachable frontier left) within the "
              "time limit; T_oracle = exploration time of the known-map oracle (a heuristic reference, "
-             "not a bound: ratios below 1 are possible).\n")
+             "not a bound: ratios below 1 are possible); observable = what rays from every reachable "
+             "viewpoint in the task box can cross or hit (ompl_scope_scene_info, recorded by the oracle "
+             "run), the ceiling of the coverage column.\n")
     with open(os.path.join(outdir, "table.md.tmp"), "w") as f:
         f.write("\n".join(lines) + "\n" + notes)
     os.replace(os.path.join(outdir, "table.md.tmp"), os.path.join(outdir, "table.md"))

@@ -248,7 +248,7 @@ int main(int argc, char **argv)
         // Oracle cache: the oracle is deterministic, so a run keyed by the problem file's text
         // is reused across studies.
         auto cacheDir = [&](const Job &j) {
-            return (fs::path(o.oracleCache) / (j.problem + "-" + fnv1a(readFile(j.problemFile) + "|oracle-v1"))).string();
+            return (fs::path(o.oracleCache) / (j.problem + "-" + fnv1a(readFile(j.problemFile) + "|oracle-v2"))).string();
         };
         std::vector<Job> todo;
         std::size_t done = 0;

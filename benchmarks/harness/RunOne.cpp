@@ -2,6 +2,7 @@
 
 #include "harness/OmplLog.h"
 #include "ompl_scope/sim/ExplorationSetup.h"
+#include "ompl_scope/world/Observability.h"
 #include "ompl_scope/sim/RunOutputs.h"
 #include "ompl_scope/util/AtomicFile.h"
 #include "ompl_scope/util/Error.h"
@@ -129,6 +130,18 @@ namespace ompl_scope
             const Box3 &tb = setup.problem().task_box;
             const Eigen::Vector3d ext = tb.max - tb.min;
             b.addExperimentParameter("task_box_volume", "REAL", num(ext.x() * ext.y() * ext.z()));
+            if (job.planner.base == "oracle")
+            {
+                // The oracle knows the truth, and runs once per scene (cached): it also records
+                // what any planner could ever see there, the ceiling of the coverage column.
+                ObservabilityOptions oo;
+                oo.clearance = setup.problem().vehicle.radius;
+                oo.range = setup.problem().sensor.range;
+                oo.vfov_deg = setup.problem().sensor.vfov_deg;
+                const ObservabilityReport obs =
+                    analyseObservability(*setup.simulator().scene().truth, tb, setup.problem().start, oo);
+                b.addExperimentParameter("observable_volume", "REAL", num(obs.observable_m3));
+            }
             std::filesystem::create_directories(job.dir);
             b.setPostRunEvent([&](const ompl::base::PlannerPtr &p, ompl::tools::Benchmark::RunProperties &run) {
                 auto *ep = dynamic_cast<ExplorationPlanner *>(p.get());
