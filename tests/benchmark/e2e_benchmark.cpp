@@ -60,7 +60,7 @@ namespace
                     const std::string &k = kv.first;
                     const bool wall = k == "time REAL" || k == "memory REAL" || k == "coverage REAL" ||
                                       k == "sim_time REAL" || k == "sim_wall_time REAL" || k == "peak_rss REAL" ||
-                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("total_ms_", 0) == 0 ||
+                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("replan_ms_", 0) == 0 || k.rfind("total_ms_", 0) == 0 ||
                                       k.rfind("stage_", 0) == 0 || k.rfind("perception_", 0) == 0;
                     if (!wall)
                         v += k + "=" + kv.second + ";";
