@@ -7,10 +7,17 @@
 
 namespace ompl_scope
 {
+    namespace
+    {
+        // Cap of the map's block distances: jumps of up to 3 blocks, a cheap refresh per frame.
+        constexpr int kKnownCap = 1;
+    }  // namespace
+
     ExplorationMap::ExplorationMap(const GridGeometry &geom, const Box3 &task)
       : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0),
-        blocks_(BlockGrid::of(geom)), blockNonFree_(blocks_.size(), 64)
+        caster_(geom), knownDist_(caster_.blocks(), kKnownCap)
     {
+        resetBlocks();
         // A cell counts for coverage when its centre lies in the task box (boundary included):
         // centre_i = origin + (i + 0.5) res, so i ranges over [ceil(lo), floor(hi)].
         for (int a = 0; a < 3; ++a)
@@ -27,11 +34,27 @@ namespace ompl_scope
         std::fill(stamp_.begin(), stamp_.end(), 0u);
         frame_ = 0;
         knownInTask_ = 0;
-        std::fill(blockNonFree_.begin(), blockNonFree_.end(), 64);
+        resetBlocks();
         update_ = MapUpdate();
         pending_ = MapUpdate();
         if (clearR_ > 0)
             std::fill(clear_.begin(), clear_.end(), (std::uint16_t)stencil_.size());
+    }
+
+    void ExplorationMap::resetBlocks()
+    {
+        // Every inside cell unknown (blocks on the far faces of the grid hold fewer than 64).
+        const BlockGrid &blocks = caster_.blocks();
+        constexpr int B = BlockGrid::kBlock;
+        blockUnknown_.resize(blocks.size());
+        for (int z = 0; z < blocks.dims.z(); ++z)
+            for (int y = 0; y < blocks.dims.y(); ++y)
+                for (int x = 0; x < blocks.dims.x(); ++x)
+                    blockUnknown_[blocks.indexOfCell(Cell(x * B, y * B, z * B))] =
+                        (std::uint8_t)(std::min(B, geom_.dims.x() - x * B) * std::min(B, geom_.dims.y() - y * B) *
+                                       std::min(B, geom_.dims.z() - z * B));
+        knownDist_.clear();
+        newlyKnown_ = CellBox();
     }
 
     void ExplorationMap::trackClearance(double r)
@@ -65,8 +88,6 @@ namespace ompl_scope
     void ExplorationMap::record(std::size_t i, Voxel before, Voxel after, const Cell &c)
     {
         cells_[i] = (std::uint8_t)after;
-        if ((before == Voxel::Free) != (after == Voxel::Free))
-            blockNonFree_[blocks_.indexOfCell(c)] += after == Voxel::Free ? -1 : 1;
         if (clearR_ > 0 && (before == Voxel::Free) != (after == Voxel::Free))
         {
             // The cell entered or left the stencils of the cells around it.
@@ -78,12 +99,23 @@ namespace ompl_scope
                     clear_[geom_.index(q)] += delta;
             }
         }
-        if ((before == Voxel::Unknown) != (after == Voxel::Unknown) && taskCells_.contains(c))
+        if ((before == Voxel::Unknown) != (after == Voxel::Unknown))
         {
+            std::uint8_t &unknown = blockUnknown_[caster_.blocks().indexOfCell(c)];
             if (before == Voxel::Unknown)
-                ++knownInTask_;
-            else
-                --knownInTask_;
+            {
+                if (--unknown == 0)
+                    newlyKnown_.extend(Cell(c / BlockGrid::kBlock));
+            }
+            else if (unknown++ == 0)
+                knownDist_.block(Cell(c / BlockGrid::kBlock));
+            if (taskCells_.contains(c))
+            {
+                if (before == Voxel::Unknown)
+                    ++knownInTask_;
+                else
+                    --knownInTask_;
+            }
         }
         if (stamp_[i] != frame_ + 1)
         {
@@ -109,13 +141,14 @@ namespace ompl_scope
         {
             const Eigen::Vector3d end = frame.ends[r].cast<double>();
             const Cell endCell = geom_.cellOf(end);
+            // Linear index of the end cell; no inside cell has it when the end lies outside.
+            const std::size_t endIdx = geom_.inside(endCell) ? geom_.index(endCell) : (std::size_t)-1;
             const bool hit = frame.hit[r] != 0;
             // All-free blocks are jumped over: marking their cells free again would change nothing.
-            traverseGridSkipping(
-                geom_, blocks_, frame.origin, end, [&](std::size_t b) { return blockNonFree_[b] == 0; },
-                [&](std::size_t i, const Cell &c) {
+            caster_.traverse(
+                frame.origin, end, [&](std::size_t b) { return knownDist_[b]; }, [&](std::size_t i, const Cell &c) {
                 const Voxel before = (Voxel)cells_[i];
-                if (hit && c == endCell)
+                if (hit && i == endIdx)
                 {
                     if (before != Voxel::Occupied)
                         record(i, before, Voxel::Occupied, c);
@@ -131,6 +164,14 @@ namespace ompl_scope
 
     const MapUpdate &ExplorationMap::commit()
     {
+        if (!newlyKnown_.empty())
+        {
+            // Distances grow around blocks that became fully known (cells within the cap of them).
+            const Cell m = Cell::Constant(knownDist_.cap() - 1);
+            knownDist_.refresh(newlyKnown_.min - m, newlyKnown_.max + m,
+                               [&](std::size_t b) { return blockUnknown_[b] == 0; });
+            newlyKnown_ = CellBox();
+        }
         update_ = std::move(pending_);
         pending_ = MapUpdate();
         ++frame_;
@@ -139,7 +180,8 @@ namespace ompl_scope
 
     bool ExplorationMap::segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
-        return traverseCells(geom_, a, b, [&](const Cell &c) { return state(c) == Voxel::Free; });
+        const std::uint8_t *cells = cells_.data();
+        return traverseCellsInGrid(geom_, a, b, [cells](std::size_t i) { return cells[i] == (std::uint8_t)Voxel::Free; });
     }
 
     bool ExplorationMap::sphereFree(const Eigen::Vector3d &p, double r) const

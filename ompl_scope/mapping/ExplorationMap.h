@@ -1,6 +1,8 @@
 /* ompl_scope: the live exploration map: a dense unknown/free/occupied grid with per-frame change sets. */
 #pragma once
 
+#include "ompl_scope/world/BlockDistance.h"
+#include "ompl_scope/world/BlockRaycast.h"
 #include "ompl_scope/world/Grid.h"
 #include "ompl_scope/world/Raycast.h"
 
@@ -112,7 +114,12 @@ namespace ompl_scope
         double clearR_{0.0};
         std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
         std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil
-        BlockGrid blocks_;
-        std::vector<std::uint8_t> blockNonFree_;  // non-free cells per block: 0 = skippable by rays
+        void resetBlocks();
+
+        // Rays skip blocks without unknown cells: casting through them would change nothing.
+        BlockRaycaster caster_;
+        std::vector<std::uint8_t> blockUnknown_;  // unknown inside cells per block
+        BlockDistance knownDist_;                 // per block: distance to the nearest one with unknown cells
+        CellBox newlyKnown_;                      // blocks (block coordinates) that became fully known since commit()
     };
 }  // namespace ompl_scope

@@ -8,6 +8,9 @@ namespace ompl_scope
 {
     namespace
     {
+        // Cap of the truth's block distances: jumps of up to 7 blocks (2.8 m at 0.1 m cells).
+        constexpr int kEmptyCap = 1;
+
         // Portable uniform and normal draws (std distributions differ between libraries).
         double uniform01(std::mt19937 &g) { return (g() >> 5) * (1.0 / 134217728.0); }
         double gaussian(std::mt19937 &g)
@@ -32,17 +35,10 @@ namespace ompl_scope
             }
     }
 
-    bool DepthCamera::inFrustum(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &q) const
+    DepthCamera::Frustum::Frustum(const DepthCamera &camera, const Eigen::Vector3d &p, double yaw)
+      : p_(p), cy_(std::cos(yaw)), sy_(std::sin(yaw)), range2_(camera.config_.range * camera.config_.range),
+        tanH_(camera.tanH_), tanV_(camera.tanV_)
     {
-        const Eigen::Vector3d d = q - p;
-        if (d.squaredNorm() > config_.range * config_.range)
-            return false;
-        const double cy = std::cos(yaw), sy = std::sin(yaw);
-        const double fwd = cy * d.x() + sy * d.y();
-        if (fwd <= 1e-6)
-            return false;
-        const double left = -sy * d.x() + cy * d.y();
-        return std::abs(left) <= tanH_ * fwd && std::abs(d.z()) <= tanV_ * fwd;
     }
 
     DepthFrame DepthCamera::capture(const TruthGrid &truth, const Eigen::Vector3d &pIn, double yaw)
@@ -50,12 +46,18 @@ namespace ompl_scope
         const GridGeometry &g = truth.geometry();
         if (maskOf_ != &truth)
         {
-            // The truth is static: find its empty blocks once.
-            blocks_ = BlockGrid::of(g);
-            emptyBlock_.assign(blocks_.size(), 1);
-            for (std::size_t i = 0; i < g.size(); ++i)
-                if (truth.data()[i])
-                    emptyBlock_[blocks_.indexOfCell(g.cellOfIndex(i))] = 0;
+            // The truth is static: find its empty blocks and their distances once.
+            caster_ = BlockRaycaster(g);
+            const BlockGrid &blocks = caster_.blocks();
+            std::vector<std::uint8_t> empty(blocks.size(), 1);
+            const std::uint8_t *occ = truth.data().data();
+            for (int z = 0; z < g.dims.z(); ++z)
+                for (int y = 0; y < g.dims.y(); ++y)
+                    for (int x = 0; x < g.dims.x(); ++x, ++occ)
+                        if (*occ)
+                            empty[blocks.indexOfCell(Cell(x, y, z))] = 0;
+            emptyDist_ = BlockDistance(blocks, kEmptyCap);
+            emptyDist_.refresh(Cell::Zero(), blocks.dims - Cell::Ones(), [&](std::size_t b) { return empty[b] != 0; });
             maskOf_ = &truth;
         }
         DepthFrame f;
@@ -76,11 +78,10 @@ namespace ompl_scope
                 continue;
             const Eigen::Vector3d d(cy * dc.x() - sy * dc.y(), sy * dc.x() + cy * dc.y(), dc.z());
             const Eigen::Vector3d far = p + config_.range * d;
-            Cell hitCell;
+            Cell hitCell = Cell::Zero();
             bool hit = false;
             const std::uint8_t *occ = truth.data().data();
-            traverseGridSkipping(g, blocks_, p, far, [&](std::size_t b) { return emptyBlock_[b] != 0; },
-                                 [&](std::size_t i, const Cell &c) {
+            caster_.traverse(p, far, [&](std::size_t b) { return emptyDist_[b]; }, [&](std::size_t i, const Cell &c) {
                 if (occ[i])
                 {
                     hit = true;

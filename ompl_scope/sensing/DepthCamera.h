@@ -2,9 +2,12 @@
 #pragma once
 
 #include "ompl_scope/mapping/ExplorationMap.h"
+#include "ompl_scope/world/BlockDistance.h"
+#include "ompl_scope/world/BlockRaycast.h"
 #include "ompl_scope/world/Problem.h"
 #include "ompl_scope/world/Scene.h"
 
+#include <cmath>
 #include <random>
 #include <vector>
 
@@ -23,8 +26,35 @@ namespace ompl_scope
         const SensorConfig &config() const { return config_; }
         /** \brief Casts a frame from position p with heading yaw into truth. */
         DepthFrame capture(const TruthGrid &truth, const Eigen::Vector3d &p, double yaw);
+        /** \brief The frustum seen from one pose, for testing many points (the heading's sine and
+            cosine computed once). */
+        class Frustum
+        {
+        public:
+            /** \brief Frustum of camera seen from (p, yaw). */
+            Frustum(const DepthCamera &camera, const Eigen::Vector3d &p, double yaw);
+            /** \brief True when world point q lies inside it and within range. */
+            bool contains(const Eigen::Vector3d &q) const
+            {
+                const Eigen::Vector3d d = q - p_;
+                if (d.squaredNorm() > range2_)
+                    return false;
+                const double fwd = cy_ * d.x() + sy_ * d.y();
+                if (fwd <= 1e-6)
+                    return false;
+                const double left = -sy_ * d.x() + cy_ * d.y();
+                return std::abs(left) <= tanH_ * fwd && std::abs(d.z()) <= tanV_ * fwd;
+            }
+
+        private:
+            Eigen::Vector3d p_;
+            double cy_, sy_, range2_, tanH_, tanV_;
+        };
         /** \brief True when world point q lies inside the frustum seen from (p, yaw) and range. */
-        bool inFrustum(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &q) const;
+        bool inFrustum(const Eigen::Vector3d &p, double yaw, const Eigen::Vector3d &q) const
+        {
+            return Frustum(*this, p, yaw).contains(q);
+        }
         /** \brief Re-seeds the noise generator. */
         void seed(std::uint32_t s) { rng_.seed(s); }
 
@@ -33,8 +63,8 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> dirs_;  // unit rays in the camera frame (x forward, z up)
         double tanH_, tanV_;
         std::mt19937 rng_;
-        const TruthGrid *maskOf_{nullptr};     // truth the block mask was built for
-        BlockGrid blocks_;
-        std::vector<std::uint8_t> emptyBlock_;  // 1 = no occupied truth cell: rays skip it
+        const TruthGrid *maskOf_{nullptr};  // truth the caster and distances were built for
+        BlockRaycaster caster_;
+        BlockDistance emptyDist_;  // per block: distance to the nearest block holding an occupied cell
     };
 }  // namespace ompl_scope

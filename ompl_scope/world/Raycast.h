@@ -3,7 +3,9 @@
 
 #include "ompl_scope/world/Grid.h"
 
+#include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <limits>
 
 namespace ompl_scope
@@ -61,6 +63,61 @@ namespace ompl_scope
             int axis = (tMax[0] < tMax[1]) ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
             c[axis] += step[axis];
             tMax[axis] += tDelta[axis];
+        }
+    }
+    /** \brief traverseCells for callers to whom leaving the grid ends the walk: visit(std::size_t
+        index) -> bool for each cell, in traverseCells' order and with its arithmetic, the linear
+        index kept incrementally. Returns false when visit stops it or a cell lies outside the
+        grid, true when b's cell is reached. */
+    template <typename Visit>
+    bool traverseCellsInGrid(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &b, Visit &&visit)
+    {
+        Cell c = g.cellOf(a);
+        if (!g.inside(c))
+            return false;
+        const Cell last = g.cellOf(b);
+        const Eigen::Vector3d d = b - a;
+        int step[3];
+        double tMax[3], tDelta[3];
+        detail::initDda(g, a, d, c, step, tMax, tDelta);
+        int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
+        int cx = c.x(), cy = c.y(), cz = c.z();
+        const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
+        // Signed index steps, applied with wrap-around to size_t.
+        const std::size_t ix = (std::size_t)(std::ptrdiff_t)step[0], iy = (std::size_t)((std::ptrdiff_t)step[1] * nx),
+                          iz = (std::size_t)((std::ptrdiff_t)step[2] * nx * ny);
+        std::size_t idx = g.index(c);
+        double tx = tMax[0], ty = tMax[1], tz = tMax[2];
+        while (true)
+        {
+            if (!visit(idx))
+                return false;
+            if (remaining-- <= 0)
+                return true;
+            if (tx < ty && tx < tz)
+            {
+                cx += step[0];
+                if ((unsigned)cx >= (unsigned)nx)
+                    return false;
+                idx += ix;
+                tx += tDelta[0];
+            }
+            else if (!(tx < ty) && ty < tz)
+            {
+                cy += step[1];
+                if ((unsigned)cy >= (unsigned)ny)
+                    return false;
+                idx += iy;
+                ty += tDelta[1];
+            }
+            else
+            {
+                cz += step[2];
+                if ((unsigned)cz >= (unsigned)nz)
+                    return false;
+                idx += iz;
+                tz += tDelta[2];
+            }
         }
     }
     /** \brief Clips segment a-b to box; false when it misses the box. On success a and b are
@@ -152,104 +209,13 @@ namespace ompl_scope
         }
     };
 
-    /** \brief traverseGrid that jumps over every block for which skip(blockIndex) is true: cells
-        in such blocks are not visited (the caller promises nothing happens there). Two-level DDA:
-        a DDA over blocks, and inside each block that is not skipped a DDA over its cells, so a
-        ray in open space costs a few instructions per block instead of per cell. The block of
-        b's cell is never skipped. */
-    template <typename Skip, typename Visit>
-    bool traverseGridSkipping(const GridGeometry &g, const BlockGrid &blocks, Eigen::Vector3d a, Eigen::Vector3d b,
-                              Skip &&skip, Visit &&visit)
+    namespace detail
     {
-        Box3 inner = g.bounds();
-        const Eigen::Vector3d eps = Eigen::Vector3d::Constant(1e-9 * g.res);
-        inner.min += eps;
-        inner.max -= eps;
-        if (!clipSegment(inner, a, b))
-            return true;
-        constexpr int B = BlockGrid::kBlock;
-        const Eigen::Vector3d d = b - a;
-        const Cell last = g.cellOf(b).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones());
-        const Cell first = g.cellOf(a).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones());
-        const std::size_t lastBlock = blocks.indexOfCell(last);
-        const double bres = g.res * B;
-        // Block-level DDA state.
-        int bc[3], bstep[3];
-        double btMax[3], btDelta[3], cDelta[3];
-        for (int i = 0; i < 3; ++i)
+        /** (int)std::floor(x) for finite x in int range, without the libm call. */
+        inline int floorInt(double x)
         {
-            bc[i] = first[i] / B;
-            if (d[i] > 0)
-            {
-                bstep[i] = 1;
-                btDelta[i] = bres / d[i];
-                cDelta[i] = g.res / d[i];
-                btMax[i] = (g.origin[i] + (bc[i] + 1) * bres - a[i]) / d[i];
-            }
-            else if (d[i] < 0)
-            {
-                bstep[i] = -1;
-                btDelta[i] = -bres / d[i];
-                cDelta[i] = -g.res / d[i];
-                btMax[i] = (g.origin[i] + bc[i] * bres - a[i]) / d[i];
-            }
-            else
-            {
-                bstep[i] = 0;
-                btDelta[i] = cDelta[i] = btMax[i] = std::numeric_limits<double>::infinity();
-            }
+            const int i = (int)x;
+            return i - (x < (double)i ? 1 : 0);
         }
-        const std::size_t bsx = blocks.dims.x(), bsxy = (std::size_t)blocks.dims.x() * blocks.dims.y();
-        double tEnter = 0.0;
-        bool firstBlock = true;
-        while (true)
-        {
-            const std::size_t bi = bc[0] + bsx * bc[1] + bsxy * bc[2];
-            const int baxis = (btMax[0] < btMax[1]) ? (btMax[0] < btMax[2] ? 0 : 2) : (btMax[1] < btMax[2] ? 1 : 2);
-            const double tExit = std::min(btMax[baxis], 1.0);
-            if (bi == lastBlock || !skip(bi))
-            {
-                // Cells of this block between tEnter and tExit.
-                int c[3];
-                double tMax[3];
-                const Eigen::Vector3d pe = a + d * tEnter;
-                for (int i = 0; i < 3; ++i)
-                {
-                    c[i] = firstBlock ? first[i] : (int)std::floor((pe[i] - g.origin[i]) / g.res);
-                    c[i] = std::clamp(c[i], bc[i] * B, std::min(bc[i] * B + B, g.dims[i]) - 1);
-                    if (d[i] > 0)
-                        tMax[i] = (g.origin[i] + (c[i] + 1) * g.res - a[i]) / d[i];
-                    else if (d[i] < 0)
-                        tMax[i] = (g.origin[i] + c[i] * g.res - a[i]) / d[i];
-                    else
-                        tMax[i] = std::numeric_limits<double>::infinity();
-                }
-                std::size_t idx = g.index(Cell(c[0], c[1], c[2]));
-                const std::ptrdiff_t stride[3] = {1, (std::ptrdiff_t)g.dims.x(),
-                                                  (std::ptrdiff_t)g.dims.x() * g.dims.y()};
-                while (true)
-                {
-                    const Cell cell(c[0], c[1], c[2]);
-                    if (!visit(idx, cell))
-                        return false;
-                    if (cell == last)
-                        return true;
-                    const int axis = (tMax[0] < tMax[1]) ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-                    if (tMax[axis] >= tExit)
-                        break;  // the next cell is in the next block (or past b)
-                    c[axis] += bstep[axis];
-                    idx += bstep[axis] * stride[axis];
-                    tMax[axis] += cDelta[axis];
-                }
-            }
-            if (btMax[baxis] >= 1.0)
-                return true;
-            tEnter = btMax[baxis];
-            bc[baxis] += bstep[baxis];
-            if (bc[baxis] < 0 || bc[baxis] >= blocks.dims[baxis])
-                return true;
-            btMax[baxis] += btDelta[baxis];
-            firstBlock = false;
-        }
-    }
+    }  // namespace detail
 }  // namespace ompl_scope
