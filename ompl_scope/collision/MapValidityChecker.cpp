@@ -95,6 +95,35 @@ namespace ompl_scope
         return true;
     }
 
+    std::optional<Eigen::Vector3d> MapValidityChecker::searchStart(const Eigen::Vector3d &p, double escape) const
+    {
+        const Eigen::Vector3d s = snapToCell(p);
+        if (segmentFreeInGrid(p, s))
+            return s;
+        const GridGeometry &g = map_.geometry();
+        const bool pFree = isFreeInGrid(p);
+        const Cell c0 = g.cellOf(p);
+        const int k = std::max(1, (int)std::ceil(escape / g.res));
+        std::optional<Eigen::Vector3d> best;
+        double bestD2 = escape * escape;
+        for (int dz = -k; dz <= k; ++dz)
+            for (int dy = -k; dy <= k; ++dy)
+                for (int dx = -k; dx <= k; ++dx)
+                {
+                    const Cell c(c0.x() + dx, c0.y() + dy, c0.z() + dz);
+                    if (!g.inside(c))
+                        continue;
+                    const Eigen::Vector3d q = g.center(c);
+                    const double d2 = (q - p).squaredNorm();
+                    // Ties broken by scan order, so the choice is deterministic.
+                    if (d2 >= bestD2 || !isFreeInGrid(q) || (pFree && !segmentFreeInGrid(p, q)))
+                        continue;
+                    bestD2 = d2;
+                    best = q;
+                }
+        return best;
+    }
+
     bool MapValidityChecker::segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
         const double step = 0.5 * map_.geometry().res;

@@ -9,6 +9,7 @@
 
 #include <memory>
 #include <mutex>
+#include <optional>
 
 namespace ompl_scope
 {
@@ -39,6 +40,13 @@ namespace ompl_scope
         {
             return map_.geometry().center(map_.geometry().cellOf(p));
         }
+        /** \brief Cell centre that a lattice search from p should start at: the centre of p's
+            cell when the segment to it is free; otherwise the nearest cell centre that is free
+            and either joined to p by a free segment or, when p itself is not free, within
+            escape of p (the trajectory stage's escape rule: the map can turn cells next to a
+            hovering vehicle occupied or leave them unknown; without this every search from there
+            fails and the run ends with frontier left). nullopt when there is none. */
+        std::optional<Eigen::Vector3d> searchStart(const Eigen::Vector3d &p, double escape = 0.3) const;
         /** \brief True when the straight segment a-b is valid, checked every half voxel. */
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Map resolution (m). */

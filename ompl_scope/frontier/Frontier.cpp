@@ -16,7 +16,7 @@ namespace ompl_scope
     FrontierManager::FrontierManager(const ExplorationMap &map, const DepthCamera &camera, double radius,
                                      const FrontierConfig &config)
       : map_(map), camera_(camera), radius_(radius), config_(config), flag_(map.geometry().size(), 0),
-        label_(map.geometry().size(), -1)
+        label_(map.geometry().size(), -1), seen_(map.geometry().size(), 0)
     {
     }
 
@@ -82,8 +82,7 @@ namespace ompl_scope
         const GridGeometry &g = map_.geometry();
         // 1. Flags change only at changed cells and their 6-neighbours.
         std::vector<std::size_t> dirty;
-        std::unordered_set<std::size_t> seen;
-        seen.reserve(upd.changed.size() * 4);
+        seenList_.clear();
         for (std::size_t i : upd.changed)
         {
             const Cell c = g.cellOfIndex(i);
@@ -93,8 +92,10 @@ namespace ompl_scope
                 if (!g.inside(n))
                     continue;
                 const std::size_t j = g.index(n);
-                if (!seen.insert(j).second)
+                if (seen_[j])
                     continue;
+                seen_[j] = 1;
+                seenList_.push_back(j);
                 const std::uint8_t f = computeFlag(n) ? 1 : 0;
                 if (f != flag_[j])
                 {
@@ -104,6 +105,8 @@ namespace ompl_scope
                 }
             }
         }
+        for (std::size_t j : seenList_)
+            seen_[j] = 0;
         if (dirty.empty())
             return;
         // 2. Groups touched: owners of dirty cells and of frontier cells next to new frontier.
@@ -301,8 +304,9 @@ namespace ompl_scope
                                       const std::vector<Eigen::Vector3d> &samples) const
     {
         int n = 0;
+        const DepthCamera::Frustum frustum(camera_, p, yaw);
         for (const auto &s : samples)
-            if (camera_.inFrustum(p, yaw, s) && map_.segmentFree(p, s))
+            if (frustum.contains(s) && map_.segmentFree(p, s))
                 ++n;
         return n;
     }
@@ -321,8 +325,7 @@ namespace ompl_scope
         if (std::abs(mid - c.mean.z()) > 0.4)
             heights.push_back(mid);
         const double dphi = config_.vp_dphi_deg * M_PI / 180.0;
-        for (double z0 : heights)
-        {
+        auto ring = [&](double z0) {
             const double z = std::clamp(z0, mb.min.z() + clear, mb.max.z() - clear);
             for (int ri = 0; ri < config_.vp_rings; ++ri)
             {
@@ -342,7 +345,14 @@ namespace ompl_scope
                         c.viewpoints.push_back(v);
                 }
             }
-        }
+        };
+        for (double z0 : heights)
+            ring(z0);
+        // None at those heights (frontier seen through a stairwell or over a ledge, with only
+        // unknown space level with it): look from above or below, within the vertical FoV.
+        for (int k = 1; c.viewpoints.empty() && k <= config_.vp_extra_levels; ++k)
+            for (double sgn : {-1.0, 1.0})
+                ring(c.mean.z() + sgn * k * config_.vp_level_step);
         std::stable_sort(c.viewpoints.begin(), c.viewpoints.end(),
                          [](const Viewpoint &a, const Viewpoint &b) { return a.gain > b.gain; });
         if ((int)c.viewpoints.size() > config_.max_viewpoints)

@@ -64,6 +64,10 @@ namespace ompl_scope
         int min_visible{6};
         /** \brief Maximum viewpoints kept per cluster. */
         int max_viewpoints{15};
+        /** \brief When no viewpoint exists level with a cluster: levels tried above and below it. */
+        int vp_extra_levels{3};
+        /** \brief Height step between those levels (m). */
+        double vp_level_step{0.6};
     };
 
     /** \brief Frontier cells are free cells inside the task box with an unknown 6-neighbour inside
@@ -118,6 +122,8 @@ namespace ompl_scope
         FrontierConfig config_;
         std::vector<std::uint8_t> flag_;
         std::vector<int> label_;  // cluster id per cell, -1 when unclustered
+        std::vector<std::uint8_t> seen_;      // cells already re-flagged in this update (all 0 between updates)
+        std::vector<std::size_t> seenList_;   // the cells seen_ marks, to clear them
         std::size_t nFrontier_{0};
         std::vector<FrontierCluster> clusters_;
         std::vector<int> removed_, added_;

@@ -45,7 +45,7 @@ namespace ompl_scope
     {
         /** \brief True when the run ended because no reachable frontier was left. */
         bool completed{false};
-        /** \brief Why the run ended: no_reachable_frontier, time_limit, ptc, no_progress, stuck. */
+        /** \brief Why the run ended: no_reachable_frontier, time_limit, ptc, no_progress, stuck, livelock. */
         std::string terminated_by;
         /** \brief Simulated exploration time (s). */
         double exploration_time_s{0};
@@ -81,6 +81,11 @@ namespace ompl_scope
         std::size_t loiters{0};
         /** \brief Goals the trajectory stage could not reach (blacklisted). */
         std::size_t failed_goals{0};
+        /** \brief Frontier cells (and clusters of at least min_cluster_size cells) left at the end:
+            a run that ends with no_reachable_frontier and frontier left saw it but found no way there. */
+        std::size_t frontier_cells_left{0};
+        /** \brief See frontier_cells_left. */
+        std::size_t frontier_clusters_left{0};
         /** \brief Flown trajectory at the frame rate. */
         std::vector<FlownSample> trajectory;
         /** \brief (t, coverage m^3) at every frame. */

@@ -40,10 +40,9 @@ namespace ompl_scope
     {
     }
 
-    std::optional<Waypoints> FalconPaths::run(PathSearch &s, const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+    std::optional<Waypoints> FalconPaths::run(PathSearch &s, const Eigen::Vector3d &a, const Eigen::Vector3d &c,
+                                              const Eigen::Vector3d &b)
     {
-        // Lattice anchored at the centre of a's cell, so that nodes are cell centres (O(1) tests).
-        const Eigen::Vector3d c = checker_.snapToCell(a);
         ++searches_;
         auto found = s.search(c, b);
         if (!found)
@@ -57,23 +56,26 @@ namespace ompl_scope
     {
         if (checker_.segmentFreeInGrid(a, b))
             return Waypoints{a, b};
-        if (!checker_.segmentFreeInGrid(a, checker_.snapToCell(a)))
+        const auto c = checker_.searchStart(a);
+        if (!c)
             return std::nullopt;
-        return run(free_, a, b);
+        return run(free_, a, *c, b);
     }
 
     std::optional<Waypoints> FalconPaths::coarse(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
     {
         if (checker_.segmentFreeInGrid(a, b))
             return Waypoints{a, b};
-        if (!checker_.segmentFreeInGrid(a, checker_.snapToCell(a)))
+        const auto c = checker_.searchStart(a);
+        if (!c)
             return std::nullopt;
-        return run(coarse_, a, b);
+        return run(coarse_, a, *c, b);
     }
 
     std::optional<Waypoints> FalconPaths::mixed(const Eigen::Vector3d &a, const Eigen::Vector3d &b)
     {
-        return run(mixed_, a, b);
+        // Lattice anchored at the centre of a's cell, so that nodes are cell centres (O(1) tests).
+        return run(mixed_, a, checker_.snapToCell(a), b);
     }
 
     double FalconPaths::cost(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Eigen::Vector3d &v0, double yaw0,

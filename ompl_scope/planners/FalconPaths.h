@@ -49,7 +49,9 @@ namespace ompl_scope
         std::size_t searches() const { return searches_; }
 
     private:
-        std::optional<Waypoints> run(PathSearch &s, const Eigen::Vector3d &a, const Eigen::Vector3d &b);
+        // Search s from the lattice anchor c (a cell centre near a); the path starts at a.
+        std::optional<Waypoints> run(PathSearch &s, const Eigen::Vector3d &a, const Eigen::Vector3d &c,
+                                     const Eigen::Vector3d &b);
 
         const MapValidityChecker &checker_;
         const ExplorationMap &map_;

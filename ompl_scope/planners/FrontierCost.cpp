@@ -19,7 +19,7 @@ namespace ompl_scope
         // wall budget only guards against pathological maps.
         search_.params().step = 3 * checker.resolution();
         search_.params().max_expansions = expansions;
-        search_.params().time_budget = 1.0;
+        search_.params().time_budget = expansions == kUnbounded ? 60.0 : 1.0;
     }
 
     std::optional<double> FrontierCost::pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)
@@ -30,11 +30,11 @@ namespace ompl_scope
                 *path = {a, b};
             return (b - a).norm();
         }
-        // Search from the centre of the start's cell so the lattice nodes are cell centres.
-        const Eigen::Vector3d s = checker_.snapToCell(a);
-        if (!checker_.segmentFreeInGrid(a, s))
+        // Search from a cell centre (lattice nodes are then cell centres), escaping an invalid start.
+        const auto s = checker_.searchStart(a);
+        if (!s)
             return std::nullopt;
-        auto found = search_.search(s, b);
+        auto found = search_.search(*s, b);
         if (!found)
             return std::nullopt;
         found->insert(found->begin(), a);

@@ -15,6 +15,8 @@ namespace ompl_scope
     class FrontierCost
     {
     public:
+        /** \brief Expansion bound that makes the search complete (it ends when the lattice is exhausted). */
+        static constexpr std::size_t kUnbounded = static_cast<std::size_t>(-1);
         /** \brief Cost model on checker with the vehicle limits. */
         FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, std::size_t expansions = 20000);
         /** \brief Length of a known-free path a-b, or nullopt when none was found. */

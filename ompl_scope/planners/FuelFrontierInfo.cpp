@@ -36,10 +36,10 @@ namespace ompl_scope
         }
         ++searches_;
         // From the centre of the start's cell, so that the lattice nodes are cell centres (O(1) tests).
-        const Eigen::Vector3d s = checker_.snapToCell(a);
-        if (!checker_.isFreeInGrid(s) || !checker_.segmentFreeInGrid(a, s))
+        const auto s = checker_.searchStart(a);
+        if (!s)
             return params_.unreachable;
-        auto found = search_.search(s, b);
+        auto found = search_.search(*s, b);
         if (!found)
             return params_.unreachable;
         if ((found->front() - a).norm() > 1e-9)

@@ -133,7 +133,7 @@ namespace ompl_scope
             if (!any)
             {
                 // The bounded A* found nothing: check with a full search before declaring the end.
-                FrontierCost exact(ctx.checker, ctx.problem.vehicle);
+                FrontierCost exact(ctx.checker, ctx.problem.vehicle, FrontierCost::kUnbounded);
                 for (int i = 0; i < n && !any; ++i)
                     any = exact.pathLength(s.position, top[i]->position).has_value();
                 if (!any)

@@ -58,21 +58,30 @@ namespace ompl_scope
         double best = 1e18;
         const Candidate *bestC = nullptr;
         Waypoints bestPath;
-        for (const auto &c : cands)
-        {
-            if (c.bound >= best)
-                break;
-            Waypoints path;
-            auto L = cost.pathLength(s.position, c.vp->position, &path);
-            if (!L)
-                continue;
-            const double k = cost.cost(*L, s.position, s.velocity, s.yaw, c.vp->position, c.vp->yaw, wDir_);
-            if (k < best)
+        auto pick = [&](FrontierCost &search) {
+            for (const auto &c : cands)
             {
-                best = k;
-                bestC = &c;
-                bestPath = std::move(path);
+                if (c.bound >= best)
+                    break;
+                Waypoints path;
+                auto L = search.pathLength(s.position, c.vp->position, &path);
+                if (!L)
+                    continue;
+                const double k = cost.cost(*L, s.position, s.velocity, s.yaw, c.vp->position, c.vp->yaw, wDir_);
+                if (k < best)
+                {
+                    best = k;
+                    bestC = &c;
+                    bestPath = std::move(path);
+                }
             }
+        };
+        pick(cost);
+        if (bestC == nullptr && !cands.empty())
+        {
+            // The bounded A* gives up on long detours: search completely before declaring the end.
+            FrontierCost complete(ctx.checker, ctx.problem.vehicle, FrontierCost::kUnbounded);
+            pick(complete);
         }
         if (bestC == nullptr)
             return PlanResult{};

@@ -181,7 +181,8 @@ namespace ompl_scope
         {
             ScopedStage st(ctx.timer, "pp");
             // k nearest nodes within sensing range that the vehicle sees are the start points.
-            const Eigen::Vector3d p = ctx.checker.snapToCell(ctx.state.position);
+            const Eigen::Vector3d p =
+                ctx.checker.searchStart(ctx.state.position).value_or(ctx.checker.snapToCell(ctx.state.position));
             std::vector<std::pair<int, double>> sources;
             std::vector<int> startIds;
             const std::vector<int> near = graph_->within(p, startRange_);

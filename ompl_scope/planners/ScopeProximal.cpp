@@ -150,7 +150,8 @@ namespace ompl_scope
         PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
         // Path hint along the skeleton; leading nodes the vehicle already sees are skipped.
         std::vector<Eigen::Vector3d> nodes = nodePath(gs, c.node);
-        const Eigen::Vector3d p = ctx.checker.snapToCell(ctx.state.position);
+        const Eigen::Vector3d p =
+            ctx.checker.searchStart(ctx.state.position).value_or(ctx.checker.snapToCell(ctx.state.position));
         std::size_t skip = 0;
         while (skip + 1 < nodes.size() && skip < 3 && ctx.checker.segmentFreeInGrid(p, nodes[skip + 1]))
             ++skip;

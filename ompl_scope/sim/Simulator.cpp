@@ -421,6 +421,8 @@ namespace ompl_scope
         }
         res.exploration_time_s = t;
         res.coverage_m3 = map_->coverage();
+        res.frontier_cells_left = frontier_->frontierCells();
+        res.frontier_clusters_left = frontier_->clusters().size();
         res.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
         res.peak_rss_mb = peakRssMb();
         completed_ = res.completed;

@@ -41,11 +41,11 @@ namespace ompl_scope
         }
         if (hint.empty())
         {
-            // No valid hint: search from the start cell's centre, where node tests are O(1).
-            const Eigen::Vector3d s = checker_.snapToCell(start.position);
-            if (!segment_(start.position, s))
+            // No valid hint: search from a cell centre (node tests are O(1)), escaping an invalid start.
+            const auto s = checker_.searchStart(start.position, planner_.params().escape_distance);
+            if (!s)
                 return std::nullopt;
-            auto found = search_.search(s, goal.goal);
+            auto found = search_.search(*s, goal.goal);
             if (!found)
                 return std::nullopt;
             hint = std::move(*found);

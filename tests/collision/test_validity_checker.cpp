@@ -281,3 +281,28 @@ TEST(MapValidityChecker, SegmentFreeInGridAgreesWithSegmentValid)
                         "sample points fall in, up to half a cell off the segment: "
                      << centreBug;
 }
+
+TEST(MapValidityChecker, SearchStartEscapesAnInvalidStartWithinTheEscapeDistance)
+{
+    World w(kSmall, 0.2);
+    fill(w.map, Voxel::Free);
+    w.map.set(Cell(20, 20, 10), Voxel::Occupied);  // box [2.0, 2.1] x [2.0, 2.1] x [1.0, 1.1]
+    w.commit();
+    // A free start in a free neighbourhood: the centre of its own cell.
+    const Eigen::Vector3d far(1.02, 1.03, 1.04);
+    ASSERT_TRUE(w.checker->searchStart(far).has_value());
+    EXPECT_TRUE(w.checker->searchStart(far)->isApprox(w.checker->snapToCell(far)));
+    // 0.15 m from the voxel's face: the sphere touches it, so the start is invalid.
+    const Eigen::Vector3d p(1.85, 2.05, 1.05);
+    ASSERT_FALSE(w.checker->isFreeInGrid(p));
+    const auto s = w.checker->searchStart(p);
+    ASSERT_TRUE(s.has_value());
+    EXPECT_TRUE(w.checker->isFreeInGrid(*s));
+    EXPECT_LE((*s - p).norm(), 0.3);
+    // Nearest: the first free cell centre away from the voxel (sphere edge beyond x = 2.0 - 0.2).
+    EXPECT_NEAR(s->x(), 1.75, 1e-9);
+    // Nothing free within the escape distance: no start.
+    EXPECT_FALSE(w.checker->searchStart(p, 0.05).has_value());
+    World u(kSmall, 0.2);  // all unknown
+    EXPECT_FALSE(u.checker->searchStart(far).has_value());
+}

@@ -383,6 +383,46 @@ TEST(FrontierManager, MarkVisitedMakesOldClustersDormantOnly)
         }
 }
 
+TEST(FrontierManager, ViewpointsFromBelowWhenNothingLevelWithTheFrontierIsKnown)
+{
+    // Known free from the floor to z = 2.2 over the whole map, unknown above: the frontier is
+    // the top layer, and no sphere level with it is known free (the cells above are unknown).
+    const Box3 b{{0, 0, 0}, {4, 4, 4}};
+    ExplorationMap map(GridGeometry::fromBox(b, 0.1), b);
+    for (int z = 0; z < 22; ++z)
+        for (int y = 0; y < 40; ++y)
+            for (int x = 0; x < 40; ++x)
+                map.set(Cell(x, y, z), Voxel::Free);
+    const MapUpdate u = map.commit();
+    DepthCamera cam(camConfig());
+    for (int levels : {0, 3})
+    {
+        FrontierConfig cfg = frontierConfig();
+        cfg.vp_extra_levels = levels;
+        FrontierManager fm(map, cam, 0.2, cfg);
+        fm.update(u);
+        checkAgainstBruteForce(map, fm, "slab");
+        ASSERT_FALSE(fm.clusters().empty());
+        for (const auto &c : fm.clusters())
+        {
+            EXPECT_NEAR(c.mean.z(), 2.15, 1e-9);
+            if (levels == 0)
+            {
+                EXPECT_TRUE(c.viewpoints.empty()) << "cluster " << c.id;
+                continue;
+            }
+            ASSERT_FALSE(c.viewpoints.empty()) << "cluster " << c.id;
+            for (const auto &v : c.viewpoints)
+            {
+                // Looked at from a level below, within the FoV, from known free space.
+                EXPECT_LT(v.position.z(), c.mean.z() - 0.5);
+                EXPECT_TRUE(map.sphereFree(v.position, 0.2 + cfg.vp_margin));
+                EXPECT_GE(v.gain, 3);
+            }
+        }
+    }
+}
+
 TEST(Blacklist, ContainsWithinRadiusOnly)
 {
     Blacklist b(0.3);
