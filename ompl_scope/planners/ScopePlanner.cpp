@@ -149,7 +149,13 @@ namespace ompl_scope
                 graph_->update(ctx.changes.box.inflated(Cell::Constant(m)).clipped(g),
                                ctx.changes.box.inflated(Cell::Constant(r)).clipped(g));
             }
+        }
+        {
+            ScopedStage st(ctx.timer, "assign");
             assign_->update(*graph_, ctx.frontier);
+        }
+        {
+            ScopedStage st(ctx.timer, "node_viewpoints");
             for (int id : assign_->activatedIds())
             {
                 Candidate c;
