@@ -5,6 +5,7 @@
 #include <octomap/OcTree.h>
 
 #include <cmath>
+#include <vector>
 
 namespace ompl_scope
 {
@@ -28,20 +29,36 @@ namespace ompl_scope
     {
         const GridGeometry &g = map_.geometry();
         const float hit = tree_->getClampingThresMaxLog();
-        bool any = false;
+        std::vector<octomap::OcTreeKey> keys;  // of the leaves set now
         for (std::size_t i : update.changed)
         {
             if (map_.state(i) != Voxel::Occupied)
                 continue;
             const Eigen::Vector3d c = g.center(g.cellOfIndex(i)) - offset_;
-            tree_->setNodeValue(octomap::point3d((float)c.x(), (float)c.y(), (float)c.z()), hit, true);
-            any = true;
+            octomap::OcTreeKey key;
+            if (!tree_->coordToKeyChecked(octomap::point3d((float)c.x(), (float)c.y(), (float)c.z()), key))
+                continue;
+            tree_->setNodeValue(key, hit, true);
+            keys.push_back(key);
         }
-        if (any)
+        if (keys.empty())
+            return;
+        // The inner nodes on the paths of the new leaves, bottom up, leaf by leaf: the values
+        // updateInnerOccupancy() would give, in time proportional to the change instead of the tree.
+        const unsigned depth = tree_->getTreeDepth();
+        std::vector<octomap::OcTreeNode *> path(depth);
+        for (const octomap::OcTreeKey &key : keys)
         {
-            tree_->updateInnerOccupancy();
-            ++revision_;
+            octomap::OcTreeNode *n = tree_->getRoot();
+            for (unsigned d = 0; d < depth; ++d)
+            {
+                path[d] = n;
+                n = tree_->getNodeChild(n, octomap::computeChildIdx(key, (int)(depth - 1 - d)));
+            }
+            for (unsigned d = depth; d-- > 0;)
+                path[d]->updateOccupancyChildren();
         }
+        ++revision_;
     }
 
     void OctomapMirror::writeBinary(const std::string &path) const

@@ -15,8 +15,10 @@ namespace ompl_scope
 {
     /** \brief OctoMap mirror of an ExplorationMap. apply() copies the cells of each MapUpdate that
         became occupied (FCL's collide only looks at occupied leaves, and mirroring the far more
-        numerous free cells costs ~2 us each, more than the whole dense update) and refreshes inner
-        occupancy, which FCL's traversal needs. writeBinary() writes the full map (free and
+        numerous free cells costs ~2 us each, more than the whole dense update) and refreshes the
+        occupancy of the inner nodes above them, which FCL's traversal needs (only those: a
+        whole-tree updateInnerOccupancy() per frame cost more than the dense update; the values
+        are the same, as the tree is never pruned). writeBinary() writes the full map (free and
         occupied) by building a complete tree from the dense grid once. */
     class OctomapMirror
     {

@@ -127,6 +127,41 @@ TEST(OctomapMirror, EveryOccupiedCellIsOccupiedInTheTree)
     EXPECT_GT(mirror.revision(), rev);
 }
 
+TEST(OctomapMirror, IncrementalInnerNodesEqualAWholeTreeUpdate)
+{
+    // apply() refreshes only the inner nodes above new leaves; after every frame the tree must
+    // equal, node for node (inner ones included), one given the same leaves and a whole-tree
+    // updateInnerOccupancy(), which is what FCL's traversal reads.
+    const Box3 b{{-1.05, -1, 0}, {3, 3, 2}};
+    ExplorationMap m(grid(b), b);
+    OctomapMirror mirror(m);
+    const GridGeometry &g = m.geometry();
+    octomap::OcTree ref(g.res);
+    std::mt19937 rng(5);
+    for (int f = 0; f < 12; ++f)
+    {
+        const MapUpdate &u = m.integrate(randomFrame(rng, g, 60));
+        mirror.apply(u);
+        for (std::size_t i : u.changed)
+            if (m.state(i) == Voxel::Occupied)
+                ref.setNodeValue(pt(g.center(g.cellOfIndex(i)) - mirror.offset()), ref.getClampingThresMaxLog(), true);
+        ref.updateInnerOccupancy();
+        const octomap::OcTree &t = *mirror.tree();
+        ASSERT_EQ(t.size(), ref.size()) << "frame " << f;
+        auto a = t.begin_tree(), e = t.end_tree();
+        auto r = ref.begin_tree();
+        std::size_t inner = 0;
+        for (; a != e; ++a, ++r)
+        {
+            ASSERT_EQ(a.getKey(), r.getKey());
+            ASSERT_EQ(a.getDepth(), r.getDepth());
+            ASSERT_EQ(a->getLogOdds(), r->getLogOdds()) << "frame " << f << " depth " << a.getDepth();
+            inner += a.isLeaf() ? 0 : 1;
+        }
+        EXPECT_GT(inner, 16u);
+    }
+}
+
 TEST(OctomapMirror, WriteBinaryRoundTripsFreeOccupiedUnknown)
 {
     const Box3 b{{-1, -1, 0}, {3, 3, 2}};
