@@ -22,7 +22,11 @@ namespace ompl_scope
         Rejects short data, NaN/inf values and missing fields. */
     std::vector<Eigen::Vector3d> loadPcd(const std::string &path);
 
-    /** \brief Reads an OctoMap .bt (binary) or .ot (full) file. */
+    /** \brief Reads an OctoMap .bt (binary) or .ot (full) file of an OcTree. The header (first
+        line, id, res, size) and the node stream are validated before OctoMap parses it: a
+        truncated stream, a node below the tree depth, non-finite log-odds or a node count that
+        differs from the header's size throw InputError naming the file and field (OctoMap's own
+        reader would read past the end or allocate without bound). */
     std::shared_ptr<octomap::OcTree> loadOctomap(const std::string &path);
 
     /** \brief Reads T_m_w and scale from an EPEE scene yaml (map_config: ...). T_m_w defaults to
