@@ -291,18 +291,45 @@ namespace ompl_scope
         }
         const std::size_t sx = (std::size_t)g.dims.x(), sxy = sx * (std::size_t)g.dims.y();
         std::size_t idx = (std::size_t)c[0] + sx * (std::size_t)c[1] + sxy * (std::size_t)c[2];
+        // The loop in scalars (an axis index into arrays kept them in memory): the same
+        // comparisons and sums as traverseGrid's axis choice, so the same cells.
+        int cx = c[0], cy = c[1], cz = c[2];
+        double tx = tm[0], ty = tm[1], tz = tm[2];
+        const int sX = r.step[0], sY = r.step[1], sZ = r.step[2];
+        const std::size_t iX = r.cstep[0], iY = r.cstep[1], iZ = r.cstep[2];
+        const double dX = r.cDelta[0], dY = r.cDelta[1], dZ = r.cDelta[2];
+        const std::size_t lastIdx = r.lastIdx;
         while (true)
         {
-            if (!visit(idx, Cell(c[0], c[1], c[2])))
+            if (!visit(idx, Cell(cx, cy, cz)))
                 return kStopped;
-            if (idx == r.lastIdx)
+            if (idx == lastIdx)
                 return kDone;
-            const int axis = (tm[0] < tm[1]) ? (tm[0] < tm[2] ? 0 : 2) : (tm[1] < tm[2] ? 1 : 2);
-            if (tm[axis] >= tExit)
-                return kGoOn;  // the next cell is in the next block (or past b)
-            c[axis] += r.step[axis];
-            idx += r.cstep[axis];
-            tm[axis] += r.cDelta[axis];
+            // The next cell is in the next block (or past b) once the crossing reaches tExit.
+            if (tx < ty && tx < tz)
+            {
+                if (tx >= tExit)
+                    return kGoOn;
+                cx += sX;
+                idx += iX;
+                tx += dX;
+            }
+            else if (!(tx < ty) && ty < tz)
+            {
+                if (ty >= tExit)
+                    return kGoOn;
+                cy += sY;
+                idx += iY;
+                ty += dY;
+            }
+            else
+            {
+                if (tz >= tExit)
+                    return kGoOn;
+                cz += sZ;
+                idx += iZ;
+                tz += dZ;
+            }
         }
     }
 
