@@ -34,11 +34,7 @@ namespace
         for (int i = 1; i < argc; ++i)
         {
             const std::string f = argv[i];
-            auto value = [&]() -> std::string {
-                if (i + 1 >= argc)
-                    throw ompl_scope::InputError("command line", f, "missing value");
-                return argv[++i];
-            };
+            auto value = [&]() { return ompl_scope::harness::cliValue(argc, argv, i); };
             if (f == "--problem")
                 a.problem = value();
             else if (f == "--planner")

@@ -36,11 +36,7 @@ int main(int argc, char **argv)
         for (int i = 1; i < argc; ++i)
         {
             const std::string f = argv[i];
-            auto value = [&]() -> std::string {
-                if (i + 1 >= argc)
-                    throw InputError("command line", f, "missing value");
-                return argv[++i];
-            };
+            auto value = [&]() { return ompl_scope::harness::cliValue(argc, argv, i); };
             if (f == "--problem")
                 problemFile = value();
             else if (f == "--maps")

@@ -21,6 +21,14 @@ namespace ompl_scope::harness
         return d;
     }
 
+    /** \brief The value after flag argv[i] (i advances to it); InputError naming the flag when missing. */
+    inline std::string cliValue(int argc, char **argv, int &i)
+    {
+        if (i + 1 >= argc)
+            throw InputError("command line", argv[i], "missing value");
+        return argv[++i];
+    }
+
     /** \brief Runs body() and maps the project's error contract onto exit codes: 2 and the message
         (plus usage, when given) for an InputError, 1 for any other failure. */
     template <typename Body>

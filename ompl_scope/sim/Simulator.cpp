@@ -161,7 +161,8 @@ namespace ompl_scope
 
     ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
     {
-        if (!checker_)
+        const ob::SpaceInformationPtr si = si_.lock();
+        if (!checker_ || !si)
             throw std::runtime_error("Simulator::run: attach() a SpaceInformation first");
         const auto wall0 = Clock::now();
         ExplorationResult res;
@@ -182,7 +183,7 @@ namespace ompl_scope
         }
         planner.resetExploration();
 
-        TrajectoryStage stage(*checker_, si_, problem_.vehicle);
+        TrajectoryStage stage(*checker_, si, problem_.vehicle);
         const double timeLimit = options_.time_limit_s > 0 ? options_.time_limit_s : problem_.time_limit;
         const double frameDt = 1.0 / problem_.sensor.rate_hz;
 

@@ -101,7 +101,9 @@ namespace ompl_scope
         std::unique_ptr<FrontierManager> frontier_;
         std::unique_ptr<Esdf> esdf_;
         Blacklist blacklist_;
-        ompl::base::SpaceInformationPtr si_;
+        // Weak: the space information owns this simulator (ExplorationSpaceInformation::setLoop);
+        // a shared pointer back would make a cycle that leaks both (found by ompl_scope_soak).
+        std::weak_ptr<ompl::base::SpaceInformation> si_;
         std::shared_ptr<MapValidityChecker> checker_;
         bool completed_{false};
     };
