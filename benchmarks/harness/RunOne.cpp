@@ -59,6 +59,7 @@ namespace ompl_scope
                 run["iterations INTEGER"] = std::to_string(r.iterations);
                 run["frames INTEGER"] = std::to_string(r.frames);
                 run["failed_goals INTEGER"] = std::to_string(r.failed_goals);
+                run["blocked_paths INTEGER"] = std::to_string(r.blocked_paths);
                 run["frontier_left INTEGER"] = std::to_string(r.frontier_cells_left);
                 run["loiters INTEGER"] = std::to_string(r.loiters);
                 run["sim_wall_time REAL"] = num(r.wall_time_s);

@@ -81,6 +81,8 @@ namespace ompl_scope
         std::size_t loiters{0};
         /** \brief Goals the trajectory stage could not reach (blacklisted). */
         std::size_t failed_goals{0};
+        /** \brief Times the map showed the rest of the flight blocked (the path was re-planned or the vehicle braked). */
+        std::size_t blocked_paths{0};
         /** \brief Frontier cells (and clusters of at least min_cluster_size cells) left at the end:
             a run that ends with no_reachable_frontier and frontier left saw it but found no way there. */
         std::size_t frontier_cells_left{0};

@@ -1,5 +1,6 @@
 #include "ompl_scope/sim/Simulator.h"
 
+#include "ompl_scope/sim/Flight.h"
 #include "ompl_scope/sim/TrajectoryStage.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
@@ -33,60 +34,6 @@ namespace ompl_scope
             acc.changed.insert(acc.changed.end(), u.changed.begin(), u.changed.end());
             acc.box.extend(u.box);
         }
-        Trajectory hoverAt(const Eigen::Vector3d &p, double yaw)
-        {
-            Trajectory t;
-            TrajectorySample s;
-            s.p = p;
-            s.yaw = yaw;
-            t.push_back(s);
-            return t;
-        }
-
-        /** A full turn in place at the yaw-rate limit: how any planner gets to look around when it
-            sees no target yet (e.g. it starts facing a wall). */
-        Trajectory spinAt(const TrajectorySample &s, double yawRate)
-        {
-            Trajectory t;
-            const double T = 2.0 * M_PI / yawRate;
-            for (int i = 0; i * t.dt() <= T + 1e-9; ++i)
-            {
-                TrajectorySample x;
-                x.t = i * t.dt();
-                x.p = s.p;
-                x.yaw = wrapAngle(s.yaw + yawRate * x.t);
-                x.yaw_rate = yawRate;
-                t.push_back(x);
-            }
-            return t;
-        }
-
-        /** The vehicle flies `cur` and switches to `next` at its start time (perfect tracking). */
-        struct Flight
-        {
-            Trajectory cur, next;
-            double curStart{0}, nextStart{0};
-            bool hasNext{false};
-            TrajectorySample at(double ts)
-            {
-                if (hasNext && ts >= nextStart - 1e-9)
-                {
-                    cur = std::move(next);
-                    curStart = nextStart;
-                    hasNext = false;
-                }
-                return cur.sample(ts - curStart);
-            }
-            /** State at ts without switching (ts may lie past a pending switch). */
-            TrajectorySample peek(double ts) const
-            {
-                return hasNext && ts >= nextStart ? next.sample(ts - nextStart) : cur.sample(ts - curStart);
-            }
-            double remaining(double ts) const
-            {
-                return hasNext ? next.duration() + nextStart - ts : cur.duration() + curStart - ts;
-            }
-        };
     }  // namespace
 
     Simulator::Simulator(const Problem &problem, std::shared_ptr<const Scene> scene, const SimOptions &options)
@@ -210,6 +157,8 @@ namespace ompl_scope
         int loiterStreak = 0;  // guard firings in a row without loiter_gain of coverage since the first
         double loiterStreakCoverage = 0.0;
         bool inCollision = false;
+        bool blocked = false;       // the map shows the rest of the flight invalid
+        PlanResult lastGoal;        // the goal being flown to (status Goal once there is one)
         Eigen::Vector3d prevP = problem_.start;
         StageTimer timer;
         double t = 0.0;
@@ -245,6 +194,17 @@ namespace ompl_scope
             res.perception_ms["mapping"] += mappingMs;
             res.perception_ms["frontier"] += frontierMs;
             appendUpdate(pending, upd);
+            // Free cells can turn occupied (a wall first seen edge-on): the rest of the flight
+            // must stay valid on the new map, or the planner is asked at once and the path to
+            // its goal re-planned (a "keep" answer cannot keep a blocked path).
+            if (haveGoal && !blocked && !upd.changed.empty() && flight.remaining(t) > 0.0 &&
+                flight.blockedAfter(t, stage.escapeDistance(), [this](const Eigen::Vector3d &p) {
+                    return checker_->isFreeInGrid(p);
+                }))
+            {
+                blocked = true;
+                ++res.blocked_paths;
+            }
             if (haveGoal && !goalVisited && flight.remaining(t) <= 0.0 && (s.p - goal).norm() < 0.3)
             {
                 // Arrived and sensed from the goal: what it could not clear, it never will.
@@ -271,7 +231,7 @@ namespace ompl_scope
 
             // Plan when the planner is free and a trigger fires.
             const double remaining = flight.remaining(t);
-            const bool trigger = !haveGoal || remaining < planner.getReplanBeforeEnd() ||
+            const bool trigger = !haveGoal || blocked || remaining < planner.getReplanBeforeEnd() ||
                                  t - lastPlan >= planner.getReplanPeriod();
             if (t >= busyUntil && trigger)
             {
@@ -290,7 +250,12 @@ namespace ompl_scope
                 PlanningContext ctx{problem_, *map_, *frontier_, esdf_.get(), *checker_, blacklist_, *camera_,
                                     pending, start, timer, std::max(0.0, flight.remaining(t + lead)),
                                     scene_->truth.get()};
-                const PlanResult pr = planner.plan(ctx);
+                PlanResult pr = planner.plan(ctx);
+                const bool wasBlocked = blocked;
+                bool installed = false;  // a new trajectory was scheduled by this iteration
+                blocked = false;
+                if (wasBlocked && pr.status == PlanResult::Status::Keep && lastGoal.status == PlanResult::Status::Goal)
+                    pr = lastGoal;  // same goal, new path on the current map
                 {
                     // Time the planner did not attribute to a stage of its own.
                     const double unattributed = msSince(tPlan) - timer.total();
@@ -331,6 +296,7 @@ namespace ompl_scope
                     flight.next = spinAt(flight.peek(t + lead), 0.99 * problem_.vehicle.yaw_rate_max);
                     flight.nextStart = t + lead;
                     flight.hasNext = true;
+                    installed = true;
                     spinUntil = t + lead + flight.next.duration();
                     haveGoal = true;
                     ++res.spins;
@@ -375,6 +341,7 @@ namespace ompl_scope
                             flight.next = std::move(built->trajectory);
                             flight.nextStart = switchAt;
                             flight.hasNext = true;
+                            installed = true;
                             // Re-targeting a goal already reached counts too: a planner that
                             // insists on one spot is the tightest loop of all.
                             if ((pr.goal - goal).norm() > 0.3 || goalVisited)
@@ -402,10 +369,18 @@ namespace ompl_scope
                                 }
                             }
                             goal = pr.goal;
+                            lastGoal = pr;
                             goalVisited = false;
                             haveGoal = true;
                         }
                     }
+                }
+                if (wasBlocked && !installed)
+                {
+                    // No new trajectory for the blocked one: stop rather than fly on into it.
+                    flight.next = brakeFrom(flight.peek(t + lead), problem_.vehicle.a_max);
+                    flight.nextStart = t + lead;
+                    flight.hasNext = true;
                 }
             }
 

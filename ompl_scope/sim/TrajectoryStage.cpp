@@ -42,7 +42,7 @@ namespace ompl_scope
         if (hint.empty())
         {
             // No valid hint: search from a cell centre (node tests are O(1)), escaping an invalid start.
-            const auto s = checker_.searchStart(start.position, planner_.params().escape_distance);
+            const auto s = checker_.searchStart(start.position, planner_.escapeDistance());
             if (!s)
                 return std::nullopt;
             auto found = search_.search(*s, goal.goal);

@@ -104,6 +104,8 @@ namespace ompl_scope
         TrajectoryResult plan(const TrajectoryRequest &request) const;
         /** \brief Parameters. */
         TrajectoryPlannerParams &params() { return params_; }
+        /** \brief params().escape_distance, for const callers. */
+        double escapeDistance() const { return params_.escape_distance; }
 
     private:
         PointValidFn pointValid_;

@@ -167,3 +167,18 @@ TEST(Explore, StartInCollisionIsRefused)
     EXPECT_NE(r.err.find("start.position"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(tmp / "out"));
 }
+
+// Regression (10-run study, session 3): FAEP on complex_office, seed 4, kept a trajectory after
+// the map turned a wall cell next to it occupied (first seen edge-on) and grazed the wall at 2 m/s.
+// The simulator now re-checks the rest of the flight after every frame and re-plans or brakes.
+TEST(Explore, PathBlockedByALateSeenWallIsReplannedNotFlown)
+{
+    const fs::path out = freshDir("faep_office_4");
+    const ToolRun r = explore("--problem " + kSrc + "/problems/epee/complex_office.yaml --maps " + kMaps +
+                              " --planner faep --deterministic --seed 4 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string s = slurp(out / "summary.json");
+    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
+    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
+    EXPECT_GE(jsonNumber(s, "coverage_m3"), 1635.0);  // the observable volume is 1640.9 m^3
+}

@@ -1,0 +1,72 @@
+/* Unit tests of sim/Flight.h: the flown trajectory's switch, the blocked-path test and braking. */
+#include "ompl_scope/sim/Flight.h"
+
+#include <gtest/gtest.h>
+
+using namespace ompl_scope;
+
+namespace
+{
+    // Straight flight along +x at 2 m/s for 2 s from the origin.
+    Trajectory line()
+    {
+        Trajectory t;
+        for (int i = 0; i * t.dt() <= 2.0 + 1e-9; ++i)
+        {
+            TrajectorySample s;
+            s.t = i * t.dt();
+            s.p = Eigen::Vector3d(2.0 * s.t, 0, 1);
+            s.v = Eigen::Vector3d(2.0, 0, 0);
+            t.push_back(s);
+        }
+        return t;
+    }
+}  // namespace
+
+TEST(Flight, BlockedAfterSeesAnObstacleAheadButNotBehindOrInTheEscapeZone)
+{
+    Flight f;
+    f.cur = line();
+    // A wall at x in [3.0, 3.2]: ahead of t = 0, behind at t = 1.7 (x = 3.4).
+    auto valid = [](const Eigen::Vector3d &p) { return p.x() < 3.0 || p.x() > 3.2; };
+    EXPECT_TRUE(f.blockedAfter(0.0, 0.3, valid));
+    EXPECT_FALSE(f.blockedAfter(1.7, 0.3, valid));
+    // At t = 1.45 (x = 2.9) the wall is within the 0.3 m escape zone: a path may start there.
+    EXPECT_FALSE(f.blockedAfter(1.45, 0.35, [](const Eigen::Vector3d &p) { return p.x() < 3.0 || p.x() > 3.2; }));
+    EXPECT_TRUE(f.blockedAfter(1.35, 0.1, valid));
+    // A scheduled next trajectory is checked too (and the current one only up to the switch).
+    f.next = hoverAt(Eigen::Vector3d(3.1, 0, 1), 0.0);
+    f.nextStart = 1.0;
+    f.hasNext = true;
+    EXPECT_TRUE(f.blockedAfter(0.0, 0.3, valid));
+    f.next = hoverAt(Eigen::Vector3d(5.0, 0, 1), 0.0);
+    EXPECT_FALSE(f.blockedAfter(0.0, 0.3, [](const Eigen::Vector3d &p) { return p.x() < 2.5 || p.x() > 2.7; }))
+        << "the current trajectory after the switch at 1 s (x = 2) is not flown";
+}
+
+TEST(Flight, BrakeFromStopsAtTheAccelerationLimit)
+{
+    TrajectorySample s;
+    s.p = Eigen::Vector3d(1, 2, 1);
+    s.v = Eigen::Vector3d(1.2, -1.6, 0);  // 2 m/s
+    s.yaw = 0.4;
+    const Trajectory b = brakeFrom(s, 3.0);
+    // v^2 / (2 a) = 4 / 6 m along the velocity, in v / a = 2/3 s.
+    EXPECT_NEAR(b.duration(), 2.0 / 3.0, b.dt() + 1e-9);
+    const TrajectorySample e = b.sample(b.duration());
+    EXPECT_NEAR((e.p - s.p).norm(), 4.0 / 6.0, 1e-9);
+    EXPECT_NEAR((e.p - s.p).normalized().dot(s.v.normalized()), 1.0, 1e-9);
+    EXPECT_NEAR(e.v.norm(), 0.0, 1e-9);
+    for (const auto &x : b.samples())
+    {
+        EXPECT_DOUBLE_EQ(x.yaw, 0.4);
+        EXPECT_LE(x.v.norm(), 2.0 + 1e-9);
+    }
+    for (std::size_t i = 1; i < b.samples().size(); ++i)
+        EXPECT_LE((b.samples()[i].v - b.samples()[i - 1].v).norm() / b.dt(), 3.0 + 1e-6);
+    // At rest: a single state where it is.
+    TrajectorySample r;
+    r.p = Eigen::Vector3d(0, 0, 1);
+    const Trajectory z = brakeFrom(r, 3.0);
+    EXPECT_EQ(z.size(), 1u);
+}
