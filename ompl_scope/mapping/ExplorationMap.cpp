@@ -72,6 +72,16 @@ namespace ompl_scope
                     if (gap.squaredNorm() < r * r)
                         stencil_.emplace_back(x, y, z);
                 }
+        // The stencil as index steps, for cells far enough from the faces that no bounds check is needed.
+        stencilIndex_.clear();
+        Cell ext = Cell::Zero();
+        for (const Cell &o : stencil_)
+        {
+            stencilIndex_.push_back((std::ptrdiff_t)o.x() +
+                                    (std::ptrdiff_t)geom_.dims.x() * (o.y() + (std::ptrdiff_t)geom_.dims.y() * o.z()));
+            ext = ext.cwiseMax(o.cwiseAbs());
+        }
+        stencilInner_ = CellBox{ext, geom_.dims - Cell::Ones() - ext};
         // Counts over the current states (cells outside the grid count as non-free forever).
         clear_.assign(geom_.size(), 0);
         for (std::size_t i = 0; i < geom_.size(); ++i)
@@ -92,12 +102,19 @@ namespace ompl_scope
         {
             // The cell entered or left the stencils of the cells around it.
             const int delta = after == Voxel::Free ? -1 : 1;
-            for (const Cell &o : stencil_)
+            if (stencilInner_.contains(c))
             {
-                const Cell q = c - o;
-                if (geom_.inside(q))
-                    clear_[geom_.index(q)] += delta;
+                std::uint16_t *base = clear_.data() + i;
+                for (std::ptrdiff_t o : stencilIndex_)
+                    base[-o] += delta;
             }
+            else
+                for (const Cell &o : stencil_)
+                {
+                    const Cell q = c - o;
+                    if (geom_.inside(q))
+                        clear_[geom_.index(q)] += delta;
+                }
         }
         if ((before == Voxel::Unknown) != (after == Voxel::Unknown))
         {

@@ -113,6 +113,8 @@ namespace ompl_scope
         MapUpdate pending_;
         double clearR_{0.0};
         std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
+        std::vector<std::ptrdiff_t> stencilIndex_;  // the same offsets as linear index steps
+        CellBox stencilInner_;               // cells whose whole stencil lies in the grid
         std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil
         void resetBlocks();
 
