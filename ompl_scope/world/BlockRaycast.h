@@ -74,23 +74,9 @@ namespace ompl_scope
                 inside = inside && a0[i] > loIn_[i] && a0[i] < hiIn_[i] && b0[i] > loIn_[i] && b0[i] < hiIn_[i];
             }
             double t0 = 0.0, t1 = 1.0;
-            if (!inside)
-                for (int i = 0; i < 3; ++i)
-                {
-                    if (std::abs(D[i]) < 1e-15)
-                    {
-                        if (a0[i] < lo_[i] || a0[i] > hi_[i])
-                            return false;
-                        continue;
-                    }
-                    double ta = (lo_[i] - a0[i]) / D[i], tb = (hi_[i] - a0[i]) / D[i];
-                    if (ta > tb)
-                        std::swap(ta, tb);
-                    t0 = std::max(t0, ta);
-                    t1 = std::min(t1, tb);
-                    if (t0 > t1)
-                        return false;
-                }
+            const double pa[3] = {a0[0], a0[1], a0[2]};
+            if (!inside && !detail::clipSlabs(lo_, hi_, pa, D, t0, t1))
+                return false;
             int last[3];
             for (int i = 0; i < 3; ++i)
             {

@@ -8,6 +8,17 @@
 
 namespace ompl_scope
 {
+    namespace detail
+    {
+        /** (int)std::floor(x) for finite x in int range, without the libm call (cell lookups are
+            on every ray's hot path). */
+        inline int floorInt(double x)
+        {
+            const int i = (int)x;
+            return i - (x < (double)i ? 1 : 0);
+        }
+    }  // namespace detail
+
     /** \brief Axis-aligned box [min, max] in metres. */
     struct Box3
     {
@@ -69,8 +80,8 @@ namespace ompl_scope
         /** \brief Cell containing point p (may be outside the grid). */
         Cell cellOf(const Eigen::Vector3d &p) const
         {
-            Eigen::Vector3d q = (p - origin) / res;
-            return Cell((int)std::floor(q.x()), (int)std::floor(q.y()), (int)std::floor(q.z()));
+            const Eigen::Vector3d q = (p - origin) / res;
+            return Cell(detail::floorInt(q.x()), detail::floorInt(q.y()), detail::floorInt(q.z()));
         }
         /** \brief Centre of cell c in metres. */
         Eigen::Vector3d center(const Cell &c) const

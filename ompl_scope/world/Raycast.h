@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstddef>
 #include <limits>
+#include <utility>
 
 namespace ompl_scope
 {
@@ -38,6 +39,47 @@ namespace ompl_scope
                 }
             }
         }
+
+        /** The DDA state of traverseCells and traverseCellsInGrid at a's cell: the cell, the
+            initDda terms and the number of steps to b's cell (which bounds the walk even when
+            rounding keeps it from hitting b's cell exactly). */
+        struct DdaStart
+        {
+            Cell c;
+            int step[3];
+            double tMax[3], tDelta[3];
+            int remaining;
+            DdaStart(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &b) : c(g.cellOf(a))
+            {
+                const Cell last = g.cellOf(b);
+                initDda(g, a, b - a, c, step, tMax, tDelta);
+                remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
+            }
+        };
+
+        /** Liang-Barsky slab clip of a + t D, t in [t0, t1], to the box [lo, hi]; false when the
+            segment misses it. One home for clipSegment and BlockRaycaster's per-ray set-up. */
+        inline bool clipSlabs(const double lo[3], const double hi[3], const double a[3], const double D[3], double &t0,
+                              double &t1)
+        {
+            for (int i = 0; i < 3; ++i)
+            {
+                if (std::abs(D[i]) < 1e-15)
+                {
+                    if (a[i] < lo[i] || a[i] > hi[i])
+                        return false;
+                    continue;
+                }
+                double ta = (lo[i] - a[i]) / D[i], tb = (hi[i] - a[i]) / D[i];
+                if (ta > tb)
+                    std::swap(ta, tb);
+                t0 = std::max(t0, ta);
+                t1 = std::min(t1, tb);
+                if (t0 > t1)
+                    return false;
+            }
+            return true;
+        }
     }  // namespace detail
 
     /** \brief Visits, in order, every cell the segment a-b passes through (a's cell first, b's last),
@@ -46,23 +88,16 @@ namespace ompl_scope
     template <typename Visit>
     bool traverseCells(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &b, Visit &&visit)
     {
-        Cell c = g.cellOf(a);
-        const Cell last = g.cellOf(b);
-        const Eigen::Vector3d d = b - a;
-        int step[3];
-        double tMax[3], tDelta[3];
-        detail::initDda(g, a, d, c, step, tMax, tDelta);
-        // The cell count bounds the loop even when rounding keeps us from hitting `last` exactly.
-        int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
+        detail::DdaStart s(g, a, b);
         while (true)
         {
-            if (!visit(c))
+            if (!visit(s.c))
                 return false;
-            if (remaining-- <= 0)
+            if (s.remaining-- <= 0)
                 return true;
-            int axis = (tMax[0] < tMax[1]) ? (tMax[0] < tMax[2] ? 0 : 2) : (tMax[1] < tMax[2] ? 1 : 2);
-            c[axis] += step[axis];
-            tMax[axis] += tDelta[axis];
+            int axis = (s.tMax[0] < s.tMax[1]) ? (s.tMax[0] < s.tMax[2] ? 0 : 2) : (s.tMax[1] < s.tMax[2] ? 1 : 2);
+            s.c[axis] += s.step[axis];
+            s.tMax[axis] += s.tDelta[axis];
         }
     }
     /** \brief traverseCells for callers to whom leaving the grid ends the walk: visit(std::size_t
@@ -72,22 +107,20 @@ namespace ompl_scope
     template <typename Visit>
     bool traverseCellsInGrid(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &b, Visit &&visit)
     {
-        Cell c = g.cellOf(a);
-        if (!g.inside(c))
+        const detail::DdaStart s(g, a, b);
+        if (!g.inside(s.c))
             return false;
-        const Cell last = g.cellOf(b);
-        const Eigen::Vector3d d = b - a;
-        int step[3];
-        double tMax[3], tDelta[3];
-        detail::initDda(g, a, d, c, step, tMax, tDelta);
-        int remaining = std::abs(last.x() - c.x()) + std::abs(last.y() - c.y()) + std::abs(last.z() - c.z());
+        const Cell &c = s.c;
+        const int *step = s.step;
+        const double *tDelta = s.tDelta;
+        int remaining = s.remaining;
         int cx = c.x(), cy = c.y(), cz = c.z();
         const int nx = g.dims.x(), ny = g.dims.y(), nz = g.dims.z();
         // Signed index steps, applied with wrap-around to size_t.
         const std::size_t ix = (std::size_t)(std::ptrdiff_t)step[0], iy = (std::size_t)((std::ptrdiff_t)step[1] * nx),
                           iz = (std::size_t)((std::ptrdiff_t)step[2] * nx * ny);
         std::size_t idx = g.index(c);
-        double tx = tMax[0], ty = tMax[1], tz = tMax[2];
+        double tx = s.tMax[0], ty = s.tMax[1], tz = s.tMax[2];
         while (true)
         {
             if (!visit(idx))
@@ -126,22 +159,10 @@ namespace ompl_scope
     {
         double t0 = 0.0, t1 = 1.0;
         const Eigen::Vector3d d = b - a;
-        for (int i = 0; i < 3; ++i)
-        {
-            if (std::abs(d[i]) < 1e-15)
-            {
-                if (a[i] < box.min[i] || a[i] > box.max[i])
-                    return false;
-                continue;
-            }
-            double ta = (box.min[i] - a[i]) / d[i], tb = (box.max[i] - a[i]) / d[i];
-            if (ta > tb)
-                std::swap(ta, tb);
-            t0 = std::max(t0, ta);
-            t1 = std::min(t1, tb);
-            if (t0 > t1)
-                return false;
-        }
+        const double lo[3] = {box.min[0], box.min[1], box.min[2]}, hi[3] = {box.max[0], box.max[1], box.max[2]};
+        const double pa[3] = {a[0], a[1], a[2]}, pd[3] = {d[0], d[1], d[2]};
+        if (!detail::clipSlabs(lo, hi, pa, pd, t0, t1))
+            return false;
         const Eigen::Vector3d a0 = a;
         a = a0 + d * t0;
         b = a0 + d * t1;
@@ -208,14 +229,4 @@ namespace ompl_scope
                    (std::size_t)dims.x() * ((std::size_t)(c.y() / kBlock) + (std::size_t)dims.y() * (c.z() / kBlock));
         }
     };
-
-    namespace detail
-    {
-        /** (int)std::floor(x) for finite x in int range, without the libm call. */
-        inline int floorInt(double x)
-        {
-            const int i = (int)x;
-            return i - (x < (double)i ? 1 : 0);
-        }
-    }  // namespace detail
 }  // namespace ompl_scope
