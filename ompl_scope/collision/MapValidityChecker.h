@@ -46,7 +46,15 @@ namespace ompl_scope
             escape of p (the trajectory stage's escape rule: the map can turn cells next to a
             hovering vehicle occupied or leave them unknown; without this every search from there
             fails and the run ends with frontier left). nullopt when there is none. */
-        std::optional<Eigen::Vector3d> searchStart(const Eigen::Vector3d &p, double escape = 0.3) const;
+        std::optional<Eigen::Vector3d> searchStart(const Eigen::Vector3d &p) const { return searchStart(p, escape_); }
+        /** \brief searchStart with another escape distance (m). */
+        std::optional<Eigen::Vector3d> searchStart(const Eigen::Vector3d &p, double escape) const;
+        /** \brief Distance from an invalid position within which it may be left (m): the one home of
+            the escape rule, read by searchStart (every planner's searches) and by the simulator's
+            trajectory stage, so the two never disagree. */
+        double escapeDistance() const { return escape_; }
+        /** \brief Sets escapeDistance() (m, >= 0). */
+        void setEscapeDistance(double d) { escape_ = d; }
         /** \brief True when the straight segment a-b is valid, checked every half voxel. */
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Map resolution (m). */
@@ -63,6 +71,7 @@ namespace ompl_scope
         const ExplorationMap &map_;
         OctomapMirror &mirror_;
         double radius_;
+        double escape_{0.3};
         mutable std::size_t fclQueries_{0};
         mutable std::mutex mutex_;  // FCL objects are rebuilt lazily; OMPL may call from threads
         std::unique_ptr<FclState> fcl_;

@@ -15,6 +15,7 @@ namespace ompl_scope
     {
         // Expansion-bounded (deterministic); the wall budget is only a guard.
         search_.params().max_expansions = 200000;
+        planner_.params().escape_distance = checker.escapeDistance();
         search_.params().time_budget = 2.0;
         search_.params().step = 2 * checker.resolution();
     }
@@ -42,7 +43,7 @@ namespace ompl_scope
         if (hint.empty())
         {
             // No valid hint: search from a cell centre (node tests are O(1)), escaping an invalid start.
-            const auto s = checker_.searchStart(start.position, planner_.escapeDistance());
+            const auto s = checker_.searchStart(start.position);
             if (!s)
                 return std::nullopt;
             auto found = search_.search(*s, goal.goal);

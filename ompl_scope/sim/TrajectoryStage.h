@@ -33,7 +33,8 @@ namespace ompl_scope
         std::optional<StageResult> build(const VehicleState &start, const PlanResult &goal);
         /** \brief Re-times built from state s (the vehicle's real state at the switch). */
         std::optional<Trajectory> retime(const TrajectorySample &s, const StageResult &built, double goalYaw);
-        /** \brief Distance from an invalid start within which the trajectory planner accepts invalid states (m). */
+        /** \brief Distance from an invalid start within which the trajectory planner accepts invalid
+            states (m): the checker's escapeDistance(), copied at construction. */
         double escapeDistance() const { return planner_.escapeDistance(); }
 
     private:

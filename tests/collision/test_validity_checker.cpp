@@ -303,6 +303,11 @@ TEST(MapValidityChecker, SearchStartEscapesAnInvalidStartWithinTheEscapeDistance
     EXPECT_NEAR(s->x(), 1.75, 1e-9);
     // Nothing free within the escape distance: no start.
     EXPECT_FALSE(w.checker->searchStart(p, 0.05).has_value());
+    // The checker's own escape distance is the one searchStart(p) uses.
+    EXPECT_DOUBLE_EQ(w.checker->escapeDistance(), 0.3);
+    w.checker->setEscapeDistance(0.05);
+    EXPECT_FALSE(w.checker->searchStart(p).has_value());
+    w.checker->setEscapeDistance(0.3);
     World u(kSmall, 0.2);  // all unknown
     EXPECT_FALSE(u.checker->searchStart(far).has_value());
 }
