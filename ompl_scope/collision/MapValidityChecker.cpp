@@ -79,19 +79,35 @@ namespace ompl_scope
         bool centres = (g.center(ca) - a).squaredNorm() < 1e-12 && (g.center(cb) - b).squaredNorm() < 1e-12;
         for (int i = 0; i < 3 && centres; ++i)
             centres = delta[i] == 0 || delta[i] == m;
-        int n;
-        if (centres)
-            n = m;
-        else
-            n = std::max(1, (int)std::ceil((b - a).norm() / (0.5 * g.res)));
-        for (int i = 0; i <= n; ++i)
+        if (centres && map_.clearanceRadius() == radius_)
         {
-            Eigen::Vector3d p = a + (b - a) * ((double)i / n);
-            if (centres)
-                p = g.center(g.cellOf(p));  // exact centre despite rounding
-            if (!map_.sphereFree(p, radius_))
-                return false;
+            // Centre to centre in lattice steps: the spheres at the centres (O(1) each) and the
+            // cells the capsule between two centres adds on a diagonal step.
+            const Cell d = (cb - ca).cwiseSign();
+            Cell c = ca;
+            for (int i = 0; i <= m; ++i, c += d)
+                if (!map_.sphereFree(g.center(c), radius_) || (i < m && !map_.stepSafe(c, d)))
+                    return false;
+            return true;
         }
+        // Samples at most half a voxel apart; a sphere of radius R = sqrt(r^2 + (s/2)^2) at each
+        // covers the capsule of radius r between it and its neighbours (s the spacing): with r at
+        // the samples only, a corner between two samples could be grazed by up to 1.6 mm. The
+        // ends keep radius r (a state valid at r can be left), with samples 1 mm inside each end.
+        const double len = (b - a).norm();
+        const int n = std::max(1, (int)std::ceil(len / (0.5 * g.res)));
+        if (!map_.sphereFree(a, radius_) || !map_.sphereFree(b, radius_))
+            return false;
+        if (len < 1e-9)
+            return true;
+        const double eps = std::min(1e-3, 0.25 * len), s = len / n;
+        const double rIn = std::sqrt(radius_ * radius_ + 0.25 * s * s);
+        const Eigen::Vector3d u = (b - a) / len;
+        if (!map_.sphereFree(a + eps * u, rIn) || !map_.sphereFree(b - eps * u, rIn))
+            return false;
+        for (int i = 1; i < n; ++i)
+            if (!map_.sphereFree(a + (b - a) * ((double)i / n), rIn))
+                return false;
         return true;
     }
 
@@ -126,13 +142,13 @@ namespace ompl_scope
 
     bool MapValidityChecker::segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
-        const double step = 0.5 * map_.geometry().res;
-        const double len = (b - a).norm();
-        const int n = std::max(1, (int)std::ceil(len / step));
-        if (!isValid(b))
+        // The dense map decides (segmentFreeInGrid covers the swept sphere); FCL confirms at the samples.
+        if (!segmentFreeInGrid(a, b))
             return false;
-        for (int i = 0; i < n; ++i)
-            if (!isValid(a + (b - a) * ((double)i / n)))
+        const double step = 0.5 * map_.geometry().res;
+        const int n = std::max(1, (int)std::ceil((b - a).norm() / step));
+        for (int i = 0; i <= n; ++i)
+            if (fclCollides(a + (b - a) * ((double)i / n)))
                 return false;
         return true;
     }

@@ -31,9 +31,11 @@ namespace ompl_scope
         bool isValid(const Eigen::Vector3d &p) const;
         /** \brief True when the dense map alone says the sphere at p is free (no FCL query). */
         bool isFreeInGrid(const Eigen::Vector3d &p) const { return map_.sphereFree(p, radius_); }
-        /** \brief Dense-grid test of the segment a-b: when both ends are cell centres (search
-            lattices anchored at a centre) the points checked are cell centres too, each O(1) with
-            the map's clearance counts; otherwise every half voxel. */
+        /** \brief Dense-grid test of the whole sphere swept along a-b (the capsule), conservative:
+            when both ends are cell centres on a lattice direction (search lattices anchored at a
+            centre), the centres on the way, each O(1) with the map's clearance counts, and the
+            cells each diagonal step's capsule adds (ExplorationMap::stepSafe); otherwise samples
+            every half voxel with the radius inflated to cover the capsule between them. */
         bool segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Centre of the cell holding p. */
         Eigen::Vector3d snapToCell(const Eigen::Vector3d &p) const
@@ -55,7 +57,8 @@ namespace ompl_scope
         double escapeDistance() const { return escape_; }
         /** \brief Sets escapeDistance() (m, >= 0). */
         void setEscapeDistance(double d) { escape_ = d; }
-        /** \brief True when the straight segment a-b is valid, checked every half voxel. */
+        /** \brief True when the straight segment a-b is valid: segmentFreeInGrid, and FCL at
+            samples every half voxel. */
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Map resolution (m). */
         double resolution() const { return map_.geometry().res; }

@@ -1,5 +1,6 @@
 #include "ompl_scope/mapping/ExplorationMap.h"
 
+#include "ompl_scope/mapping/Stencil.h"
 #include "ompl_scope/world/Raycast.h"
 
 #include <algorithm>
@@ -60,17 +61,13 @@ namespace ompl_scope
     void ExplorationMap::trackClearance(double r)
     {
         clearR_ = r;
-        stencil_.clear();
-        const int m = (int)std::ceil(r / geom_.res + 0.5);
-        for (int z = -m; z <= m; ++z)
-            for (int y = -m; y <= m; ++y)
-                for (int x = -m; x <= m; ++x)
+        stencil_ = sphereStencil(r, geom_.res);
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
                 {
-                    // Distance from the centre cell's centre to the offset cell's box.
-                    const Eigen::Vector3d o(x, y, z);
-                    const Eigen::Vector3d gap = ((o.cwiseAbs() * geom_.res).array() - 0.5 * geom_.res).cwiseMax(0.0);
-                    if (gap.squaredNorm() < r * r)
-                        stencil_.emplace_back(x, y, z);
+                    const Cell d(dx, dy, dz);
+                    stepStencil_[stepIndex(d)] = d.isZero() ? std::vector<Cell>() : stepStencil(d, r, geom_.res, stencil_);
                 }
         // The stencil as index steps, for cells far enough from the faces that no bounds check is needed.
         stencilIndex_.clear();
@@ -225,6 +222,14 @@ namespace ompl_scope
                     if (state(c) != Voxel::Free)
                         return false;
                 }
+        return true;
+    }
+
+    bool ExplorationMap::stepSafe(const Cell &c, const Cell &d) const
+    {
+        for (const Cell &o : stepStencil_[stepIndex(d)])
+            if (state(Cell(c + o)) != Voxel::Free)
+                return false;
         return true;
     }
 }  // namespace ompl_scope

@@ -7,6 +7,7 @@
 #include "ompl_scope/world/Raycast.h"
 
 #include <Eigen/Core>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -98,6 +99,11 @@ namespace ompl_scope
         double clearanceRadius() const { return clearR_; }
         /** \brief True when a sphere of clearanceRadius() at c's centre overlaps only free cells. */
         bool cellSafe(const Cell &c) const { return geom_.inside(c) && clear_[geom_.index(c)] == 0; }
+        /** \brief With cellSafe(c) and cellSafe(c + d): true when the whole capsule of
+            clearanceRadius() from c's centre to the centre of its neighbour c + d (d in
+            {-1, 0, 1}^3) overlaps only free cells (the cells the two spheres miss, on diagonal
+            steps, are checked here). */
+        bool stepSafe(const Cell &c, const Cell &d) const;
 
     private:
         void record(std::size_t i, Voxel before, Voxel after, const Cell &c);
@@ -113,6 +119,7 @@ namespace ompl_scope
         MapUpdate pending_;
         double clearR_{0.0};
         std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
+        std::array<std::vector<Cell>, 27> stepStencil_;  // per lattice step: the swept cells the end spheres miss
         std::vector<std::ptrdiff_t> stencilIndex_;  // the same offsets as linear index steps
         CellBox stencilInner_;               // cells whose whole stencil lies in the grid
         std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil

@@ -1,6 +1,7 @@
 /* Unit tests of collision/MapValidityChecker and MapMotionValidator on the exploration space. */
 #include "ompl_scope/collision/MapValidityChecker.h"
 #include "ompl_scope/collision/StateSpace.h"
+#include "ompl_scope/mapping/Stencil.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/DiscreteMotionValidator.h>
@@ -310,4 +311,61 @@ TEST(MapValidityChecker, SearchStartEscapesAnInvalidStartWithinTheEscapeDistance
     w.checker->setEscapeDistance(0.3);
     World u(kSmall, 0.2);  // all unknown
     EXPECT_FALSE(u.checker->searchStart(far).has_value());
+}
+
+// The swept sphere, not only samples of it: a corner 0.1985 m from the segment (the vehicle's
+// 0.2 m sphere overlaps it over 4.9 cm of the way) lies between two samples 5 cm apart, each
+// 0.2001 m from it. Found as a 1.5 mm ground-truth graze of a FAEP run on octa_maze (seed 6).
+TEST(MapValidityChecker, SegmentTestCoversTheSphereBetweenSamples)
+{
+    World w(kSmall, 0.2);
+    fill(w.map, Voxel::Free);
+    w.map.set(Cell(20, 20, 10), Voxel::Occupied);  // vertical edge at x = y = 2.0, z in [1.0, 1.1]
+    w.commit();
+    const Eigen::Vector3d corner(2.0, 2.0, 1.05), away = Eigen::Vector3d(-1, -1, 0).normalized();
+    const Eigen::Vector3d along = Eigen::Vector3d(1, -1, 0).normalized();
+    const Eigen::Vector3d mid = corner + 0.1985 * away;
+    const Eigen::Vector3d a = mid - 0.075 * along, b = mid + 0.075 * along;  // 3 steps: samples at +-0.025
+    ASSERT_TRUE(w.checker->isFreeInGrid(mid - 0.025 * along));
+    ASSERT_TRUE(w.checker->isFreeInGrid(mid + 0.025 * along));
+    ASSERT_FALSE(w.checker->isFreeInGrid(mid));
+    EXPECT_FALSE(w.checker->segmentFreeInGrid(a, b));
+    EXPECT_FALSE(w.checker->segmentValid(a, b));
+    // 0.21 m away the capsule is clear, and the test says so.
+    const Eigen::Vector3d mid2 = corner + 0.21 * away;
+    EXPECT_TRUE(w.checker->segmentFreeInGrid(mid2 - 0.075 * along, mid2 + 0.075 * along));
+    EXPECT_TRUE(w.checker->segmentValid(mid2 - 0.075 * along, mid2 + 0.075 * along));
+}
+
+// A diagonal lattice step between two safe centres whose capsule touches a cell neither sphere
+// does. Cell-box distances on the lattice come in steps of half a cell, so at r = 0.2 m and 0.1 m
+// cells there is no such cell; at r = 0.15 m (2-D diagonal) and 0.25 m (3-D diagonal) there are.
+TEST(MapValidityChecker, DiagonalLatticeStepChecksTheCellsBetweenTheCentres)
+{
+    for (const double r : {0.15, 0.2, 0.25})
+        for (const Cell d : {Cell(1, 0, 0), Cell(0, 0, -1)})
+            EXPECT_TRUE(stepStencil(d, r, 0.1, sphereStencil(r, 0.1)).empty()) << r;
+    EXPECT_TRUE(stepStencil(Cell(1, 1, 0), 0.2, 0.1, sphereStencil(0.2, 0.1)).empty());
+    EXPECT_TRUE(stepStencil(Cell(1, -1, 1), 0.2, 0.1, sphereStencil(0.2, 0.1)).empty());
+    for (const auto &[r, d] : {std::make_pair(0.15, Cell(1, 1, 0)), std::make_pair(0.25, Cell(1, -1, 1))})
+    {
+        const auto extra = stepStencil(d, r, 0.1, sphereStencil(r, 0.1));
+        ASSERT_FALSE(extra.empty()) << r;
+        World w(kSmall, r);
+        w.map.trackClearance(r);
+        fill(w.map, Voxel::Free);
+        const Cell c(20, 20, 10);
+        w.map.set(Cell(c + extra.front()), Voxel::Occupied);
+        w.commit();
+        const GridGeometry &g = w.map.geometry();
+        ASSERT_TRUE(w.map.cellSafe(c));
+        ASSERT_TRUE(w.map.cellSafe(Cell(c + d)));
+        EXPECT_FALSE(w.checker->segmentFreeInGrid(g.center(c), g.center(Cell(c + d))));
+        EXPECT_FALSE(w.checker->segmentFreeInGrid(g.center(Cell(c - d)), g.center(Cell(c + 2 * d))));
+        // The same capsule sampled densely agrees: it does touch the cell.
+        bool touched = false;
+        for (int i = 0; i <= 1000; ++i)
+            touched = touched || !w.map.sphereFree(g.center(c) + (g.center(Cell(c + d)) - g.center(c)) * (i / 1000.0), r);
+        EXPECT_TRUE(touched);
+    }
 }
