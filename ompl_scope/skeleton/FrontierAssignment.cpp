@@ -28,26 +28,30 @@ namespace ompl_scope
         for (std::size_t s = 0; s < c.samples.size(); ++s)
         {
             const Eigen::Vector3d &p = c.samples[s];
+            // Only the nodes within range are tried in (distance, id) order, so only they are
+            // sorted; the fallback is the least (distance, id) within twice the range.
             order.clear();
+            std::pair<double, int> nearest(0.0, -1);
             for (int id : near)
             {
                 const double d = (graph.nodes()[id].position - p).norm();
-                if (d <= 2.0 * range_)
-                    order.emplace_back(d, id);
+                if (!(d <= 2.0 * range_))
+                    continue;
+                const std::pair<double, int> o(d, id);
+                if (nearest.second < 0 || o < nearest)
+                    nearest = o;
+                if (d <= range_)
+                    order.push_back(o);
             }
             std::sort(order.begin(), order.end());
             for (const auto &o : order)
-            {
-                if (o.first > range_)
-                    break;
                 if (sees(graph.nodes()[o.second].position, p))
                 {
                     e.node[s] = o.second;
                     break;
                 }
-            }
-            if (e.node[s] < 0 && !order.empty())
-                e.node[s] = order.front().second;
+            if (e.node[s] < 0)
+                e.node[s] = nearest.second;
             e.stamp[s] = e.node[s] >= 0 ? graph.nodes()[e.node[s]].stamp : 0;
         }
     }

@@ -88,14 +88,12 @@ namespace ompl_scope
 
     bool SkeletonGraph::isCandidate(const Cell &cc, const std::vector<double> &vals, const CellBox &vb) const
     {
-        const Eigen::Vector3i ext = vb.max - vb.min + Cell::Ones();
-        auto at = [&](const Cell &c) -> double {
-            if (!vb.contains(c))
-                return 0.0;
-            const Cell r = c - vb.min;
-            return vals[(std::size_t)r.x() + (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())];
-        };
-        const double v = at(cc);
+        // vals covers vb plus a border of zeros (cells outside vb read as 0): the neighbours of
+        // any cell of vb are plain offsets, with no bounds test.
+        const long sx = vb.max.x() - vb.min.x() + 3, sxy = sx * (vb.max.y() - vb.min.y() + 3);
+        const Cell r = cc - vb.min + Cell::Ones();
+        const double *c = vals.data() + r.x() + sx * r.y() + sxy * r.z();
+        const double v = *c;
         if (v < config_.min_clearance)
             return false;
         const double z = coarseCenter(cc).z();
@@ -106,12 +104,11 @@ namespace ompl_scope
         bool max26 = true;
         for (int dz = -1; dz <= 1 && max26; ++dz)
             for (int dy = -1; dy <= 1 && max26; ++dy)
-                for (int dx = -1; dx <= 1; ++dx)
-                    if ((dx || dy || dz) && at(cc + Cell(dx, dy, dz)) > v)
-                    {
-                        max26 = false;
-                        break;
-                    }
+            {
+                const double *row = c + sxy * dz + sx * dy;
+                if (row[-1] > v || row[1] > v || ((dy || dz) && row[0] > v))
+                    max26 = false;
+            }
         if (max26)
             return true;
         if (!config_.ridge_nodes && !config_.gvd)
@@ -122,8 +119,8 @@ namespace ompl_scope
         const int nAxes = config_.gvd ? 13 : 4;
         for (int a = 0; a < nAxes; ++a)
         {
-            const Cell d(axes[a][0], axes[a][1], axes[a][2]);
-            if (v > at(cc + d) && v > at(cc - d))
+            const long o = axes[a][0] + sx * axes[a][1] + sxy * axes[a][2];
+            if (v > c[o] && v > c[-o])
                 return true;
         }
         return false;
@@ -285,13 +282,16 @@ namespace ompl_scope
         const int m = (int)std::ceil(config_.d_thr / (n * source_.geometry().res));
         const CellBox M = clip(B.inflated(Cell::Constant(m)));
         const CellBox V = clip(M.inflated(Cell::Ones()));
-        const Eigen::Vector3i ext = V.max - V.min + Cell::Ones();
-        std::vector<double> vals((std::size_t)ext.x() * ext.y() * ext.z());
-        std::size_t k = 0;
+        // Values of V with a border of zeros (what isCandidate reads outside V).
+        const Eigen::Vector3i ext = V.max - V.min + Cell::Constant(3);
+        std::vector<double> vals((std::size_t)ext.x() * ext.y() * ext.z(), 0.0);
         for (int z = V.min.z(); z <= V.max.z(); ++z)
             for (int y = V.min.y(); y <= V.max.y(); ++y)
+            {
+                std::size_t k = 1 + (std::size_t)ext.x() * ((y - V.min.y() + 1) + (std::size_t)ext.y() * (z - V.min.z() + 1));
                 for (int x = V.min.x(); x <= V.max.x(); ++x)
                     vals[k++] = coarseValue(Cell(x, y, z));
+            }
 
         std::set<int> dirty;
         // Nodes in the box that are still candidates stay (a stable graph keeps goals stable);
@@ -310,7 +310,7 @@ namespace ompl_scope
                 for (int x = M.min.x(); x <= M.max.x(); ++x)
                     if (isCandidate(Cell(x, y, z), vals, V))
                     {
-                        const Cell r = Cell(x, y, z) - V.min;
+                        const Cell r = Cell(x, y, z) - V.min + Cell::Ones();
                         cand.emplace_back(-vals[(std::size_t)r.x() + (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())], z, y, x);
                     }
         std::sort(cand.begin(), cand.end());
