@@ -214,12 +214,13 @@ namespace ompl_scope
                 for (int x = lo.x(); x <= hi.x(); ++x)
                 {
                     const Cell c(x, y, z);
+                    // Most cells are free: their state is cheaper to read than their distance.
+                    if (state(c) == Voxel::Free)
+                        continue;
                     // Squared distance from p to the cell's box: only cells the sphere overlaps count.
                     const Eigen::Vector3d cmin = geom_.origin + geom_.res * c.cast<double>();
                     const Eigen::Vector3d q = p.cwiseMax(cmin).cwiseMin(cmin + Eigen::Vector3d::Constant(geom_.res));
-                    if ((q - p).squaredNorm() >= r2)
-                        continue;
-                    if (state(c) != Voxel::Free)
+                    if ((q - p).squaredNorm() < r2)
                         return false;
                 }
         return true;
