@@ -1,5 +1,7 @@
 #include "ompl_scope/skeleton/SkeletonGraph.h"
 
+#include "ompl_scope/world/Raycast.h"
+
 #include <algorithm>
 #include <cmath>
 #include <set>
@@ -327,26 +329,11 @@ namespace ompl_scope
         const Eigen::Vector3d half = Eigen::Vector3d::Constant(0.5 * g.res);
         const Eigen::Vector3d lo = g.center(edgeBox.min) - half, hi = g.center(edgeBox.max) + half;
         // Slab test: does segment a-b pass through [lo, hi]? (most edges whose AABB overlaps miss it)
+        const double boxLo[3] = {lo[0], lo[1], lo[2]}, boxHi[3] = {hi[0], hi[1], hi[2]};
         auto crosses = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+            const double pa[3] = {a[0], a[1], a[2]}, pd[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
             double t0 = 0.0, t1 = 1.0;
-            for (int k = 0; k < 3; ++k)
-            {
-                const double d = b[k] - a[k];
-                if (std::abs(d) < 1e-12)
-                {
-                    if (a[k] < lo[k] || a[k] > hi[k])
-                        return false;
-                    continue;
-                }
-                double u0 = (lo[k] - a[k]) / d, u1 = (hi[k] - a[k]) / d;
-                if (u0 > u1)
-                    std::swap(u0, u1);
-                t0 = std::max(t0, u0);
-                t1 = std::min(t1, u1);
-                if (t0 > t1)
-                    return false;
-            }
-            return true;
+            return detail::clipSlabs(boxLo, boxHi, pa, pd, t0, t1);
         };
         for (int id = 0; !edgeBox.empty() && id < (int)nodes_.size(); ++id)
             if (nodes_[id].alive)
