@@ -17,7 +17,8 @@ namespace
 {
     const char *kUsage =
         "usage: ompl_scope_explore --problem FILE --planner NAME [--seed N] [--deterministic]\n"
-        "                          [--time-limit S] [--maps DIR] [--param key=value ...] --out DIR\n";
+        "                          [--time-limit S] [--maps DIR] [--param key=value ...] [--threads N]\n"
+        "                          --out DIR\n";
 
     struct Args
     {
@@ -25,6 +26,7 @@ namespace
         std::uint32_t seed{1};
         bool deterministic{false};
         double timeLimit{0};
+        unsigned threads{0};  // all cores: one exploration has the machine
         std::vector<std::string> params;
     };
 
@@ -60,6 +62,13 @@ namespace
             }
             else if (f == "--param")
                 a.params.push_back(value());
+            else if (f == "--threads")
+            {
+                const double n = ompl_scope::harness::cliNumber(f, value());
+                if (n < 0 || n > 256 || n != (double)(unsigned)n)
+                    throw ompl_scope::InputError("command line", f, "expected an integer in [0, 256] (0: all cores)");
+                a.threads = (unsigned)n;
+            }
             else if (f == "--help" || f == "-h")
             {
                 std::cout << kUsage;
@@ -85,6 +94,7 @@ int main(int argc, char **argv)
         opt.deterministic = a.deterministic;
         opt.seed = a.seed;
         opt.time_limit_s = a.timeLimit;
+        opt.threads = a.threads;
         opt.progress = [](double t, double cov) {
             std::fprintf(stderr, "\r[explore] t = %6.1f s  coverage = %8.1f m^3", t, cov);
             std::fflush(stderr);

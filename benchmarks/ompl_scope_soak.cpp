@@ -135,6 +135,7 @@ int main(int argc, char **argv)
                     opt.deterministic = true;
                     opt.seed = a.seed + (std::uint32_t)(r - 1);
                     opt.time_limit_s = a.timeLimit;
+                    opt.threads = 0;  // one process has the machine
                     double mb = 0;
                     std::string line;
                     {

@@ -117,6 +117,7 @@ namespace ompl_scope
             opt.deterministic = job.deterministic;
             opt.seed = job.seed;
             opt.time_limit_s = job.timeLimit;
+            opt.threads = job.threads;
             ExplorationSetup setup(job.problemFile, maps, opt);
             const PlannerRegistry registry = PlannerRegistry::builtin();
             auto planner = registry.allocate(job.planner.base, setup.getSpaceInformation());
@@ -182,7 +183,7 @@ namespace ompl_scope
                                           "--base", job.planner.base, "--run", std::to_string(job.run),
                                           "--seed", std::to_string(job.seed), "--time-limit", num(job.timeLimit),
                                           "--dir", job.dir, "--maps", maps, "--run-timeout", num(runTimeout),
-                                          "--problem-name", job.problem};
+                                          "--problem-name", job.problem, "--threads", std::to_string(job.threads)};
             if (job.deterministic)
                 a.push_back("--deterministic");
             for (const auto &p : job.planner.params)
@@ -227,6 +228,8 @@ namespace ompl_scope
                     runTimeout = v().empty() ? 0.0 : std::stod(args[i]);
                 else if (f == "--deterministic")
                     j.deterministic = true;
+                else if (f == "--threads")
+                    j.threads = (unsigned)std::stoul(v());
                 else if (f == "--param")
                     j.planner.params.push_back(v());
                 else

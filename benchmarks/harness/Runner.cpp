@@ -2,6 +2,7 @@
 
 #include "harness/RunOne.h"
 
+#include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
@@ -111,7 +112,10 @@ namespace ompl_scope
                 {
                     std::error_code ec;
                     std::filesystem::remove(recordPath(todo[next].dir), ec);
-                    const pid_t pid = launch(self, todo[next], maps, runTimeout);
+                    // The cores are shared out: jobs runs at a time get cores / jobs threads each.
+                    Job job = todo[next];
+                    job.threads = std::max(1u, std::thread::hardware_concurrency() / (unsigned)std::max(1, jobs));
+                    const pid_t pid = launch(self, job, maps, runTimeout);
                     running[pid] = {next, std::chrono::steady_clock::now()};
                     ++next;
                 }

@@ -75,6 +75,8 @@ namespace ompl_scope
             bool deterministic{true};
             /** \brief Run folder. */
             std::string dir;
+            /** \brief Perception threads of the run (SimOptions::threads; no effect on results). */
+            unsigned threads{1};
         };
 
         /** \brief Name the study's problem file gets (its `name:`, else the stem). */

@@ -79,17 +79,21 @@ namespace ompl_scope
             ext = ext.cwiseMax(o.cwiseAbs());
         }
         stencilInner_ = CellBox{ext, geom_.dims - Cell::Ones() - ext};
-        // Counts over the current states (cells outside the grid count as non-free forever).
-        clear_.assign(geom_.size(), 0);
+        // Counts over the current states (cells outside the grid count as non-free forever): every
+        // stencil cell non-free, less one per free cell in it. A new map has no free cell, so this
+        // costs one pass instead of one stencil per cell.
+        clear_.assign(geom_.size(), (std::uint16_t)stencil_.size());
         for (std::size_t i = 0; i < geom_.size(); ++i)
-        {
-            const Cell c = geom_.cellOfIndex(i);
-            std::uint16_t n = 0;
-            for (const Cell &o : stencil_)
-                if (state(Cell(c + o)) != Voxel::Free)
-                    ++n;
-            clear_[i] = n;
-        }
+            if ((Voxel)cells_[i] == Voxel::Free)
+            {
+                const Cell c = geom_.cellOfIndex(i);
+                for (const Cell &o : stencil_)
+                {
+                    const Cell q = c - o;
+                    if (geom_.inside(q))
+                        --clear_[geom_.index(q)];
+                }
+            }
     }
 
     void ExplorationMap::record(std::size_t i, Voxel before, Voxel after, const Cell &c)
@@ -149,9 +153,11 @@ namespace ompl_scope
             record(i, before, v, c);
     }
 
-    const MapUpdate &ExplorationMap::integrate(const DepthFrame &frame)
+    template <typename Emit>
+    void ExplorationMap::castRays(const DepthFrame &frame, std::size_t r0, std::size_t r1, Emit &&emit) const
     {
-        for (std::size_t r = 0; r < frame.ends.size(); ++r)
+        const std::uint8_t *cells = cells_.data();
+        for (std::size_t r = r0; r < r1; ++r)
         {
             const Eigen::Vector3d end = frame.ends[r].cast<double>();
             const Cell endCell = geom_.cellOf(end);
@@ -161,18 +167,57 @@ namespace ompl_scope
             // All-free blocks are jumped over: marking their cells free again would change nothing.
             caster_.traverse(
                 frame.origin, end, [&](std::size_t b) { return knownDist_[b]; }, [&](std::size_t i, const Cell &c) {
-                const Voxel before = (Voxel)cells_[i];
-                if (hit && i == endIdx)
-                {
-                    if (before != Voxel::Occupied)
-                        record(i, before, Voxel::Occupied, c);
-                    return false;
-                }
-                if (before == Voxel::Unknown)
-                    record(i, before, Voxel::Free, c);
-                return true;
-            });
+                    if (hit && i == endIdx)
+                    {
+                        emit(i, c, true);
+                        return false;
+                    }
+                    // Only unknown cells can change: known ones stay known within a frame.
+                    if (cells[i] == (std::uint8_t)Voxel::Unknown)
+                        emit(i, c, false);
+                    return true;
+                });
         }
+    }
+
+    template <typename CellOf>
+    void ExplorationMap::apply(std::size_t i, bool hitEnd, CellOf &&cellOf)
+    {
+        // A hit wins over free; a pass frees unknown cells only.
+        const Voxel before = (Voxel)cells_[i];
+        if (hitEnd ? before != Voxel::Occupied : before == Voxel::Unknown)
+            record(i, before, hitEnd ? Voxel::Occupied : Voxel::Free, cellOf());
+    }
+
+    const MapUpdate &ExplorationMap::integrate(const DepthFrame &frame)
+    {
+        const std::size_t n = frame.ends.size();
+        if (!workers_ || workers_->size() <= 1)
+        {
+            castRays(frame, 0, n, [this](std::size_t i, const Cell &c, bool hitEnd) {
+                apply(i, hitEnd, [&c]() -> const Cell & { return c; });
+            });
+            return commit();
+        }
+        // Two passes with the same result: the rays are traversed in parallel against the map as
+        // it was before the frame (nothing a ray changes alters another's traversal: the skip
+        // distances change only at commit()), each part collecting the cells it may change; then
+        // the parts are applied in ray order, as one thread would have. A cell several rays pass
+        // is collected by each of them and applied once.
+        touches_.resize(workers_->size());
+        workers_->parallelFor(n, [&](unsigned part, std::size_t r0, std::size_t r1) {
+            std::vector<std::size_t> &out = touches_[part];
+            out.clear();
+            castRays(frame, r0, r1, [&out](std::size_t i, const Cell &, bool hitEnd) {
+                out.push_back(hitEnd ? (i | kHitEndBit) : i);
+            });
+        });
+        for (const std::vector<std::size_t> &part : touches_)
+            for (std::size_t t : part)
+            {
+                const std::size_t i = t & ~kHitEndBit;
+                apply(i, (t & kHitEndBit) != 0, [&]() { return geom_.cellOfIndex(i); });
+            }
         return commit();
     }
 

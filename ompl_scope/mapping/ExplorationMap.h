@@ -1,6 +1,7 @@
 /* ompl_scope: the live exploration map: a dense unknown/free/occupied grid with per-frame change sets. */
 #pragma once
 
+#include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/BlockDistance.h"
 #include "ompl_scope/world/BlockRaycast.h"
 #include "ompl_scope/world/Grid.h"
@@ -77,6 +78,10 @@ namespace ompl_scope
 
         /** \brief Casts the rays of a frame; returns the cells it changed and their AABB. */
         const MapUpdate &integrate(const DepthFrame &frame);
+        /** \brief Traverses the rays of integrate() on these threads (null: the caller's only); the
+            map and the order of the change set do not depend on it. The pool must outlive the map
+            or be reset to null. */
+        void setWorkers(WorkerPool *workers) { workers_ = workers; }
         /** \brief The last update (as returned by integrate). */
         const MapUpdate &lastUpdate() const { return update_; }
 
@@ -107,6 +112,13 @@ namespace ompl_scope
 
     private:
         void record(std::size_t i, Voxel before, Voxel after, const Cell &c);
+        /** Traverses rays [r0, r1) of frame, calling emit(index, cell, hitEnd) for each cell the
+            ray may change (unknown ones it passes, and a hit's end cell); reads the map only. */
+        template <typename Emit>
+        void castRays(const DepthFrame &frame, std::size_t r0, std::size_t r1, Emit &&emit) const;
+        /** Applies one emitted cell to the map as a sequential cast would. */
+        template <typename CellOf>
+        void apply(std::size_t i, bool hitEnd, CellOf &&cellOf);
 
         GridGeometry geom_;
         Box3 task_;
@@ -130,5 +142,9 @@ namespace ompl_scope
         std::vector<std::uint8_t> blockUnknown_;  // unknown inside cells per block
         BlockDistance knownDist_;                 // per block: distance to the nearest one with unknown cells
         CellBox newlyKnown_;                      // blocks (block coordinates) that became fully known since commit()
+
+        WorkerPool *workers_{nullptr};
+        static constexpr std::size_t kHitEndBit = std::size_t(1) << (8 * sizeof(std::size_t) - 1);
+        std::vector<std::vector<std::size_t>> touches_;  // per part: cells to apply (hit ends flagged)
     };
 }  // namespace ompl_scope

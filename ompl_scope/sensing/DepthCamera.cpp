@@ -60,36 +60,55 @@ namespace ompl_scope
             emptyDist_.refresh(Cell::Zero(), blocks.dims - Cell::Ones(), [&](std::size_t b) { return empty[b] != 0; });
             maskOf_ = &truth;
         }
+        // The rays are cast first, split over the worker threads (the truth is read-only); the
+        // noise, which draws from one generator in ray order, is applied after, in one thread.
+        const double cy = std::cos(yaw), sy = std::sin(yaw);
+        const Eigen::Vector3d p = pIn;
+        const std::uint8_t *occ = truth.data().data();
+        casts_.resize(dirs_.size());
+        const auto castPart = [&](unsigned, std::size_t r0, std::size_t r1) {
+            for (std::size_t r = r0; r < r1; ++r)
+            {
+                const Eigen::Vector3d &dc = dirs_[r];
+                const Eigen::Vector3d d(cy * dc.x() - sy * dc.y(), sy * dc.x() + cy * dc.y(), dc.z());
+                RayCast &rc = casts_[r];
+                rc.hit = false;
+                caster_.traverse(p, p + config_.range * d, [&](std::size_t b) { return emptyDist_[b]; },
+                                 [&](std::size_t i, const Cell &c) {
+                                     if (occ[i])
+                                     {
+                                         rc.hit = true;
+                                         rc.cell = c;
+                                         return false;
+                                     }
+                                     return true;
+                                 });
+            }
+        };
+        if (workers_ && workers_->size() > 1)
+            workers_->parallelFor(dirs_.size(), castPart);
+        else
+            castPart(0, 0, dirs_.size());
+
         DepthFrame f;
         // Rays are cast from the true pose; the frame reports the pose the map believes (the true
         // one plus the jitter) and its hits shifted with it, as a pose estimate's error does.
-        const Eigen::Vector3d p = pIn;
         Eigen::Vector3d poseError = Eigen::Vector3d::Zero();
         if (config_.pose_jitter > 0)
             poseError = config_.pose_jitter * Eigen::Vector3d(gaussian(rng_), gaussian(rng_), gaussian(rng_));
         f.origin = p + poseError;
         f.ends.reserve(dirs_.size());
         f.hit.reserve(dirs_.size());
-        const double cy = std::cos(yaw), sy = std::sin(yaw);
         const bool noisy = config_.noise_sigma > 0 || config_.noise_sigma_per_m > 0;
-        for (const Eigen::Vector3d &dc : dirs_)
+        for (std::size_t r = 0; r < dirs_.size(); ++r)
         {
             if (config_.dropout > 0 && uniform01(rng_) < config_.dropout)
                 continue;
+            const Eigen::Vector3d &dc = dirs_[r];
             const Eigen::Vector3d d(cy * dc.x() - sy * dc.y(), sy * dc.x() + cy * dc.y(), dc.z());
             const Eigen::Vector3d far = p + config_.range * d;
-            Cell hitCell = Cell::Zero();
-            bool hit = false;
-            const std::uint8_t *occ = truth.data().data();
-            caster_.traverse(p, far, [&](std::size_t b) { return emptyDist_[b]; }, [&](std::size_t i, const Cell &c) {
-                if (occ[i])
-                {
-                    hit = true;
-                    hitCell = c;
-                    return false;
-                }
-                return true;
-            });
+            bool hit = casts_[r].hit;
+            const Cell &hitCell = casts_[r].cell;
             Eigen::Vector3d end = far;
             if (hit)
             {

@@ -2,6 +2,7 @@
 #pragma once
 
 #include "ompl_scope/mapping/ExplorationMap.h"
+#include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/BlockDistance.h"
 #include "ompl_scope/world/BlockRaycast.h"
 #include "ompl_scope/world/Problem.h"
@@ -57,6 +58,9 @@ namespace ompl_scope
         }
         /** \brief Re-seeds the noise generator. */
         void seed(std::uint32_t s) { rng_.seed(s); }
+        /** \brief Casts the rays of a frame on these threads (null: the caller's only); the frame
+            does not depend on it. The pool must outlive the camera or be reset to null. */
+        void setWorkers(WorkerPool *workers) { workers_ = workers; }
 
     private:
         SensorConfig config_;
@@ -66,5 +70,12 @@ namespace ompl_scope
         const TruthGrid *maskOf_{nullptr};  // truth the caster and distances were built for
         BlockRaycaster caster_;
         BlockDistance emptyDist_;  // per block: distance to the nearest block holding an occupied cell
+        struct RayCast
+        {
+            bool hit;
+            Cell cell;  // the first occupied cell, when hit
+        };
+        std::vector<RayCast> casts_;  // per ray of the frame being captured
+        WorkerPool *workers_{nullptr};
     };
 }  // namespace ompl_scope

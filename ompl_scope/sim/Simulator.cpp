@@ -44,6 +44,12 @@ namespace ompl_scope
         map_->trackClearance(problem_.vehicle.radius);
         mirror_ = std::make_unique<OctomapMirror>(*map_);
         camera_ = std::make_unique<DepthCamera>(problem_.sensor, options_.seed);
+        if (options_.threads != 1)
+        {
+            workers_ = std::make_unique<WorkerPool>(options_.threads);
+            map_->setWorkers(workers_.get());
+            camera_->setWorkers(workers_.get());
+        }
         frontier_ = std::make_unique<FrontierManager>(*map_, *camera_, problem_.vehicle.radius, options_.frontier);
     }
 

@@ -50,6 +50,10 @@ namespace ompl_scope
         int max_loiters{3};
         /** \brief End the run after this many consecutive failed goals. */
         int max_consecutive_failures{40};
+        /** \brief Threads the depth camera and the map integration split their rays over (0: all
+            cores). Results do not depend on it; wall-clock figures do. Benchmarks running several
+            explorations at a time give each cores / jobs. */
+        unsigned threads{1};
         /** \brief Shared frontier settings. */
         FrontierConfig frontier;
         /** \brief Called about once per simulated second with (time, coverage m^3); may be empty. */
@@ -95,6 +99,7 @@ namespace ompl_scope
         Problem problem_;
         std::shared_ptr<const Scene> scene_;
         SimOptions options_;
+        std::unique_ptr<WorkerPool> workers_;  // declared first: the map and camera use it until destroyed
         std::unique_ptr<ExplorationMap> map_;
         std::unique_ptr<OctomapMirror> mirror_;
         std::unique_ptr<DepthCamera> camera_;

@@ -396,3 +396,31 @@ TEST(ExplorationMap, TrackClearanceMatchesSphereTestThroughChanges)
         }
     }
 }
+
+TEST(ExplorationMap, ThreadsDoNotChangeTheMapNorTheOrderOfChanges)
+{
+    // Dense frames from one origin (rays share cells near it, hits land on cells other rays
+    // pass), integrated by one thread and by a pool: the same states, change lists in the same
+    // order, and the same clearance counts.
+    WorkerPool pool(3);
+    ExplorationMap one(smallGrid(), kTask), many(smallGrid(), kTask);
+    one.trackClearance(0.2);
+    many.trackClearance(0.2);
+    many.setWorkers(&pool);
+    const GridGeometry &g = one.geometry();
+    std::mt19937 rng(5);
+    for (int frame = 0; frame < 8; ++frame)
+    {
+        const DepthFrame fr = randomFrame(rng, g, 2000);
+        const MapUpdate u1 = one.integrate(fr);
+        const MapUpdate &u2 = many.integrate(fr);
+        ASSERT_FALSE(u1.changed.empty());
+        EXPECT_EQ(u1.changed, u2.changed) << "frame " << frame;
+        EXPECT_EQ(u1.box.min, u2.box.min);
+        EXPECT_EQ(u1.box.max, u2.box.max);
+        ASSERT_EQ(one.data(), many.data()) << "frame " << frame;
+        EXPECT_EQ(one.knownInTask(), many.knownInTask());
+        for (std::size_t i = 0; i < g.size(); ++i)
+            ASSERT_EQ(one.cellSafe(g.cellOfIndex(i)), many.cellSafe(g.cellOfIndex(i))) << "cell " << i;
+    }
+}

@@ -216,3 +216,29 @@ TEST(DepthCamera, NoiseAndDropoutOnlyWhenSetAndDeterministicPerSeed)
     EXPECT_GT((j1.origin - kP).norm(), 1e-6);
     EXPECT_EQ(j1.origin, noisy(j, 5).origin);
 }
+
+TEST(DepthCamera, ThreadsDoNotChangeTheFrames)
+{
+    // Noise, dropouts and jitter draw from one generator in ray order: a camera casting on a
+    // pool must give the same frames, draw for draw, as one casting alone.
+    SensorConfig c = smallConfig();
+    c.width = 64;
+    c.height = 48;
+    c.noise_sigma = 0.02;
+    c.noise_sigma_per_m = 0.01;
+    c.dropout = 0.1;
+    c.pose_jitter = 0.02;
+    const TruthGrid t = truth(true);
+    DepthCamera one(c, 9), many(c, 9);
+    WorkerPool pool(2);
+    many.setWorkers(&pool);
+    for (double yaw : {0.0, 0.7, -2.5, 3.1})
+    {
+        const DepthFrame a = one.capture(t, kP, yaw), b = many.capture(t, kP, yaw);
+        EXPECT_EQ(a.origin, b.origin);
+        ASSERT_EQ(a.ends.size(), b.ends.size()) << "yaw " << yaw;
+        EXPECT_EQ(a.hit, b.hit);
+        for (std::size_t i = 0; i < a.ends.size(); ++i)
+            ASSERT_EQ(a.ends[i], b.ends[i]) << "yaw " << yaw << " ray " << i;
+    }
+}
