@@ -42,6 +42,15 @@ namespace ompl_scope
         return nullptr;
     }
 
+    const FrontierCluster *FrontierManager::clusterWithViewpointNear(const Eigen::Vector3d &p, double r) const
+    {
+        for (const auto &c : clusters_)
+            for (const auto &vp : c.viewpoints)
+                if ((vp.position - p).squaredNorm() < r * r)
+                    return &c;
+        return nullptr;
+    }
+
     bool FrontierManager::computeFlag(const Cell &c) const
     {
         if (!map_.taskCells().contains(c) || map_.state(c) != Voxel::Free)

@@ -87,6 +87,11 @@ namespace ompl_scope
         const std::vector<FrontierCluster> &clusters() const { return clusters_; }
         /** \brief Cluster with this id, or nullptr. */
         const FrontierCluster *find(int id) const;
+        /** \brief The first live cluster (in clusters() order) with a viewpoint closer than r to p,
+            or nullptr. Clusters are re-made (new id) whenever their cells change, which happens
+            nearly every frame while the vehicle closes in on a frontier it sees: a planner keeps
+            its goal while some cluster still offers a viewpoint there. */
+        const FrontierCluster *clusterWithViewpointNear(const Eigen::Vector3d &p, double r) const;
         /** \brief Ids removed by the last update. */
         const std::vector<int> &removed() const { return removed_; }
         /** \brief Ids added by the last update. */

@@ -26,13 +26,11 @@ namespace ompl_scope
                 return PlanResult{PlanResult::Status::Keep};
             // Clusters are re-made whenever their cells change: keep going while some cluster
             // still offers a viewpoint at the goal, instead of flip-flopping between equals.
-            for (const auto &c : ctx.frontier.clusters())
-                for (const auto &vp : c.viewpoints)
-                    if ((vp.position - goal_).squaredNorm() < 0.25)
-                    {
-                        target_ = c.id;
-                        return PlanResult{PlanResult::Status::Keep};
-                    }
+            if (const FrontierCluster *c = ctx.frontier.clusterWithViewpointNear(goal_, 0.5))
+            {
+                target_ = c->id;
+                return PlanResult{PlanResult::Status::Keep};
+            }
         }
         target_ = -1;
 

@@ -40,6 +40,8 @@ namespace ompl_scope
                              "0.0:0.05:0.9");
         declareParam<double>("min_goal_distance", this, &ScopePlanner::setMinGoalDistance,
                              &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
+        declareParam<double>("goal_keep_radius", this, &ScopePlanner::setGoalKeepRadius,
+                             &ScopePlanner::getGoalKeepRadius, "0.0:0.05:3.0");
         declareParam<bool>("use_pir", this, &ScopePlanner::setUsePir, &ScopePlanner::getUsePir, "0,1");
         declareParam<bool>("use_rsp", this, &ScopePlanner::setUseRsp, &ScopePlanner::getUseRsp, "0,1");
         declareParam<bool>("use_pp", this, &ScopePlanner::setUsePp, &ScopePlanner::getUsePp, "0,1");
@@ -167,15 +169,22 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "regions");
             updateRegions(ctx, activated);
         }
-        // Commitment: fly on while the target cluster is unchanged. A frontier that cannot be
-        // cleared keeps its cells (and id), so the vehicle arrives and the frontier stage can
-        // retire it; switching targets before arrival would circle such frontier forever.
+        // Commitment: fly on while the target cluster lives, or while a cluster re-made from it
+        // (its cells changed: a new id) still offers a viewpoint at the goal. A frontier that
+        // cannot be cleared keeps its cells, so the vehicle arrives and the frontier stage can
+        // retire it; switching targets before arrival would circle such frontier forever, and
+        // re-selecting whenever the cluster is re-made changed goals 1.8 times a second.
         if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() &&
             !ctx.blacklist.contains(goal_))
         {
             const FrontierCluster *cur = ctx.frontier.find(goalCluster_);
-            if (cur != nullptr && !cur->viewpoints.empty())
+            if (cur == nullptr || cur->viewpoints.empty())
+                cur = goalKeepRadius_ > 0 ? ctx.frontier.clusterWithViewpointNear(goal_, goalKeepRadius_) : nullptr;
+            if (cur != nullptr)
+            {
+                goalCluster_ = cur->id;
                 return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, goalCluster_};
+            }
         }
         if (activated.empty())
             return fallback(ctx);

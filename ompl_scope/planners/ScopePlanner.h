@@ -94,6 +94,11 @@ namespace ompl_scope
         double getAssignRange() const { return assignRange_; }
         void setSwitchMargin(double v) { switchMargin_ = v; }
         double getSwitchMargin() const { return switchMargin_; }
+        /** \brief Keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0:
+            only while the target cluster keeps its id). */
+        void setGoalKeepRadius(double v) { goalKeepRadius_ = v; }
+        /** \brief See setGoalKeepRadius(). */
+        double getGoalKeepRadius() const { return goalKeepRadius_; }
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
         double getMinGoalDistance() const { return minGoalDist_; }
         void setUsePir(bool v) { usePir_ = v; }
@@ -133,6 +138,7 @@ namespace ompl_scope
         double startRange_{5.0};
         double assignRange_{5.0};
         double switchMargin_{0.25};
+        double goalKeepRadius_{0.0};  // off: 0.5 (nearest frontier's) halved the goal changes but did not pay (README)
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
 

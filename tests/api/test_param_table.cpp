@@ -49,6 +49,7 @@ namespace
         {"use_pir", "isolation priority (0: the \"w/o PIR\" ablation)"},
         {"use_rsp", "region-sequence planner (0: greedy, \"w/o RSP\")"},
         {"use_pp", "proximal planner (0: region-sequence planner every iteration, \"w/o PP\")"},
+        {"goal_keep_radius", "keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0: only while the target cluster keeps its id)"},
         {"graph", "skeleton, or gvd (the \"w/o SG\" ablation)"},
         // nearest_frontier, fuel, faep
         {"w_dir", "weight of the heading change in the cost (s/rad)"},

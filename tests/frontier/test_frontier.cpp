@@ -442,3 +442,31 @@ TEST(Blacklist, ContainsWithinRadiusOnly)
     EXPECT_EQ(b.size(), 0u);
     EXPECT_FALSE(b.contains(Eigen::Vector3d(1, 1, 1)));
 }
+
+TEST(FrontierManager, ClusterWithViewpointNearFindsTheFirstClusterOfferingOne)
+{
+    const TruthGrid truth = roomTruth();
+    ExplorationMap map(truth.geometry(), kBounds);
+    DepthCamera cam(camConfig());
+    FrontierManager fm(map, cam, 0.2, frontierConfig());
+    for (int k = 0; k < 3; ++k)
+        fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
+    int withViewpoints = 0;
+    for (const auto &c : fm.clusters())
+    {
+        if (c.viewpoints.empty())
+            continue;
+        ++withViewpoints;
+        const Eigen::Vector3d vp = c.viewpoints.back().position;
+        const FrontierCluster *f = fm.clusterWithViewpointNear(vp + Eigen::Vector3d(0.2, 0, 0), 0.3);
+        ASSERT_NE(f, nullptr);
+        // The first cluster in clusters() order with a viewpoint that close: c or one before it.
+        EXPECT_LE(f - fm.clusters().data(), &c - fm.clusters().data());
+        bool close = false;
+        for (const auto &v : f->viewpoints)
+            close = close || (v.position - vp).norm() < 0.3 + 0.2 + 1e-9;
+        EXPECT_TRUE(close);
+    }
+    EXPECT_GE(withViewpoints, 1);
+    EXPECT_EQ(fm.clusterWithViewpointNear(Eigen::Vector3d(-20, -20, -20), 1.0), nullptr);
+}
