@@ -219,6 +219,20 @@ namespace
             }
         return u;
     }
+
+    // The room seen from the first three poses, with its frontier.
+    struct SeenFromThreePoses
+    {
+        TruthGrid truth = roomTruth();
+        ExplorationMap map{truth.geometry(), kBounds};
+        DepthCamera cam{camConfig()};
+        FrontierManager fm{map, cam, 0.2, frontierConfig()};
+        SeenFromThreePoses()
+        {
+            for (int k = 0; k < 3; ++k)
+                fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
+        }
+    };
 }  // namespace
 
 TEST(FrontierManager, IncrementalMatchesBruteForceAndFromScratch)
@@ -333,12 +347,8 @@ TEST(FrontierManager, WideFrontierIsSplitAlongItsAxis)
 
 TEST(FrontierManager, MarkVisitedMakesOldClustersDormantOnly)
 {
-    const TruthGrid truth = roomTruth();
-    ExplorationMap map(truth.geometry(), kBounds);
-    DepthCamera cam(camConfig());
-    FrontierManager fm(map, cam, 0.2, frontierConfig());
-    for (int k = 0; k < 3; ++k)
-        fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
+    SeenFromThreePoses w;
+    FrontierManager &fm = w.fm;
     const FrontierCluster *target = nullptr;
     for (const auto &c : fm.clusters())
         if (!c.viewpoints.empty())
@@ -445,12 +455,8 @@ TEST(Blacklist, ContainsWithinRadiusOnly)
 
 TEST(FrontierManager, ClusterWithViewpointNearFindsTheFirstClusterOfferingOne)
 {
-    const TruthGrid truth = roomTruth();
-    ExplorationMap map(truth.geometry(), kBounds);
-    DepthCamera cam(camConfig());
-    FrontierManager fm(map, cam, 0.2, frontierConfig());
-    for (int k = 0; k < 3; ++k)
-        fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
+    SeenFromThreePoses w;
+    FrontierManager &fm = w.fm;
     int withViewpoints = 0;
     for (const auto &c : fm.clusters())
     {
