@@ -21,6 +21,19 @@ namespace ompl_scope
         Eigen::Vector3d v;
     };
 
+    /** \brief One goal a planner answered with (goals.csv). */
+    struct GoalRecord
+    {
+        /** \brief Simulated time the new trajectory would start (s). */
+        double t;
+        /** \brief Goal position (m). */
+        Eigen::Vector3d p;
+        /** \brief Goal yaw (rad). */
+        double yaw;
+        /** \brief True when the trajectory stage built a trajectory to it. */
+        bool built;
+    };
+
     /** \brief Summary statistics of a series. */
     struct SeriesStats
     {
@@ -90,6 +103,8 @@ namespace ompl_scope
         std::size_t frontier_clusters_left{0};
         /** \brief Flown trajectory at the frame rate. */
         std::vector<FlownSample> trajectory;
+        /** \brief Every goal answer of the planner, in order (Keep answers are not goals). */
+        std::vector<GoalRecord> goals;
         /** \brief (t, coverage m^3) at every frame. */
         std::vector<std::pair<double, double>> coverage;
         /** \brief Mean flight speed (m/s). */

@@ -275,6 +275,7 @@ namespace ompl_scope
                 {
                     ScopedStage st(timer, "trajectory");
                     built = stage.build(start, pr);
+                    res.goals.push_back(GoalRecord{start.time, pr.goal, pr.yaw, built.has_value()});
                 }
                 const double wallMs = msSince(tPlan);
                 res.planning_ms.push_back(wallMs);

@@ -86,8 +86,29 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     EXPECT_GT(jsonNumber(s, "coverage_m3"), 0.9 * jsonNumber(s, "task_box_volume_m3"));
     EXPECT_LT(jsonNumber(s, "exploration_time_s"), 200.0);
     EXPECT_GT(jsonNumber(s, "mean_speed_mps"), 1.0);
-    for (const char *f : {"trajectory.csv", "coverage.csv", "map.bt", "map_topdown.pgm"})
+    for (const char *f : {"trajectory.csv", "coverage.csv", "goals.csv", "map.bt", "map_topdown.pgm"})
         EXPECT_TRUE(fs::exists(out / f)) << f;
+    // One row per goal answer, in time order, no later than the end; the unbuilt ones are the
+    // failed goals.
+    std::istringstream goals(slurp(out / "goals.csv"));
+    std::string row;
+    ASSERT_TRUE(std::getline(goals, row));
+    EXPECT_EQ(row, "t,x,y,z,yaw,built");
+    int rows = 0, unbuilt = 0;
+    double lastT = -1.0;
+    while (std::getline(goals, row))
+    {
+        double t = 0, x, y, z, yaw;
+        int built = 0;
+        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d", &t, &x, &y, &z, &yaw, &built), 6) << row;
+        EXPECT_GE(t, lastT);
+        EXPECT_LE(t, jsonNumber(s, "exploration_time_s") + 1.0);
+        lastT = t;
+        unbuilt += built == 0;
+        ++rows;
+    }
+    EXPECT_GT(rows, 4);
+    EXPECT_EQ(unbuilt, jsonNumber(s, "failed_goals"));
     octomap::OcTree tree(0.1);
     ASSERT_TRUE(tree.readBinary((out / "map.bt").string()));
     EXPECT_GT(tree.getNumLeafNodes(), 1000u);
