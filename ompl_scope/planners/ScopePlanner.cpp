@@ -169,11 +169,11 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "regions");
             updateRegions(ctx, activated);
         }
-        // Commitment: fly on while the target cluster lives, or while a cluster re-made from it
-        // (its cells changed: a new id) still offers a viewpoint at the goal. A frontier that
-        // cannot be cleared keeps its cells, so the vehicle arrives and the frontier stage can
-        // retire it; switching targets before arrival would circle such frontier forever, and
-        // re-selecting whenever the cluster is re-made changed goals 1.8 times a second.
+        // Commitment: fly on while the target cluster lives (and, with goal_keep_radius, while a
+        // cluster re-made from it, a new id, still offers a viewpoint at the goal; off by
+        // default, ScopePlanner.md). A frontier that cannot be cleared keeps its cells, so the
+        // vehicle arrives and the frontier stage can retire it; switching targets before arrival
+        // would circle such frontier forever.
         if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() &&
             !ctx.blacklist.contains(goal_))
         {
