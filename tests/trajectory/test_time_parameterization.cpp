@@ -179,22 +179,18 @@ TEST(TimeParameterization, MisalignedVelocityAndShortPaths)
         }
 }
 
-TEST(TimeParameterization, FastOnTypicalPath)
+TEST(TimeParameterization, TypicalPathIsFlownNearFullSpeed)
 {
+    // A 17 m path with four corners of 30-60 degrees, entered with a sideways velocity: the
+    // blends keep the vehicle fast (its speed is timed in benchmarks/micro, not here).
     VehicleLimits lim;
     BoxWorld world;
     TimeParameterization tp(world.fn(), lim);
     const Waypoints w{{0, 0, 1}, {4, 1, 1}, {6, 5, 1.5}, {10, 6, 1.5}, {12, 10, 1}};
-    double worst = 0.0;
-    for (int i = 0; i < 20; ++i)
-    {
-        auto tr = tp.compute(w, Eigen::Vector3d(1, -1, 0), 0.0, 1.0);
-        ASSERT_TRUE(tr);
-        worst = std::max(worst, tp.stats().ms);
-    }
-    const double L = pathLength(w);
     auto tr = tp.compute(w, Eigen::Vector3d(1, -1, 0), 0.0, 1.0);
-    std::printf("typical %.1f m path: %.3f ms (worst of 20 %.3f), T=%.2f s, mean speed %.2f m/s\n", L,
-                tp.stats().ms, worst, tr->duration(), tr->length() / tr->duration());
-    EXPECT_LT(tp.stats().ms, 5.0);
+    ASSERT_TRUE(tr);
+    expectEnds(*tr, w, Eigen::Vector3d(1, -1, 0), 1.0);
+    expectLimits(*tr, lim);
+    EXPECT_GT(tr->length(), pathLength(w) - 1.0);  // blends cut corners, a little
+    EXPECT_GT(tr->length() / tr->duration(), 1.5);
 }

@@ -123,19 +123,15 @@ TEST(Heuristic, DeterministicForSeed)
     }
 }
 
-TEST(Heuristic, FastAndValidAtN200)
+TEST(Heuristic, ValidAtN200)
 {
+    // Its speed is benchmarks/micro/bench_tsp.cpp's.
     std::mt19937 gen(1);
     for (const CostMatrix &c : {randomEuclidean(200, gen), randomAsymmetric(200, gen)})
     {
-        const auto t0 = std::chrono::steady_clock::now();
         const Tour t = solveTour(c);
-        const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
-        std::printf("[ timing   ] n=200 %s: %.2f ms, cost %.1f\n", c.isSymmetric() ? "symmetric" : "asymmetric", ms,
-                    t.cost);
         EXPECT_TRUE(isPermutation(t.order, 200));
         EXPECT_NEAR(t.cost, sequenceCost(c, t.order, true), 1e-6);
-        EXPECT_LT(ms, 500.0);  // loose: shared CI machines; the benchmark reports the real figure
     }
 }
 
