@@ -86,7 +86,7 @@ namespace ompl_scope
             const Cell d = (cb - ca).cwiseSign();
             Cell c = ca;
             for (int i = 0; i <= m; ++i, c += d)
-                if (!map_.sphereFree(g.center(c), radius_) || (i < m && !map_.stepSafe(c, d)))
+                if (!map_.cellSafe(c) || (i < m && !map_.stepSafe(c, d)))
                     return false;
             return true;
         }
