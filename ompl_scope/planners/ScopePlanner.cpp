@@ -42,6 +42,9 @@ namespace ompl_scope
                              &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
         declareParam<double>("goal_keep_radius", this, &ScopePlanner::setGoalKeepRadius,
                              &ScopePlanner::getGoalKeepRadius, "0.0:0.05:3.0");
+        declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
+        declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
+                             "0.0:0.25:4.0");
         declareParam<bool>("use_pir", this, &ScopePlanner::setUsePir, &ScopePlanner::getUsePir, "0,1");
         declareParam<bool>("use_rsp", this, &ScopePlanner::setUseRsp, &ScopePlanner::getUseRsp, "0,1");
         declareParam<bool>("use_pp", this, &ScopePlanner::setUsePp, &ScopePlanner::getUsePp, "0,1");
@@ -198,6 +201,8 @@ namespace ompl_scope
             // k nearest nodes within sensing range that the vehicle sees are the start points.
             const Eigen::Vector3d p =
                 ctx.checker.searchStart(ctx.state.position).value_or(ctx.checker.snapToCell(ctx.state.position));
+            routeStart_ = p;
+            seenFromStart_.clear();
             std::vector<std::pair<int, double>> sources;
             std::vector<int> startIds;
             const std::vector<int> near = graph_->within(p, startRange_);

@@ -7,6 +7,7 @@
 #include "ompl_scope/skeleton/FrontierAssignment.h"
 #include "ompl_scope/skeleton/SkeletonGraph.h"
 
+#include <functional>
 #include <map>
 #include <memory>
 #include <string>
@@ -21,6 +22,21 @@ namespace ompl_scope
         arriving at v_max along the previous segment; dz sums |height changes|. */
     double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
                              double aMax, double vzMax);
+
+    /** \brief The part [first, last) of a skeleton route of n nodes (start node first, candidate node
+        last) that the proximal planner costs and flies: leading nodes are skipped while the next one
+        is seen from the vehicle (at most 3 skipped); with trim, the candidate node is dropped when
+        the viewpoint is seen from the node before it (seesViewpoint(i)), and a last remaining node
+        when the vehicle sees the viewpoint. */
+    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n, const std::function<bool(std::size_t)> &seenFromVehicle,
+                                                       const std::function<bool(std::size_t)> &seesViewpoint,
+                                                       const std::function<bool()> &viewpointSeenFromVehicle, bool trim);
+
+    /** \brief Second leg of a two-viewpoint sequence: for each viewpoint i, the time on to the nearest
+        other one (straight line at vMax plus t_init for turning from the unit arrival direction
+        arrive[i] flown at vMax); 0 when there is no other. */
+    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
+                                          double vMax, double aMax);
 
     /** \brief Algorithm 2: C_ij = min over node pairs of d_skel (C_0j from the vehicle's search gs),
         an open symmetric TSP from the vehicle (node 0), the tour's first region and its node nearest
@@ -101,6 +117,18 @@ namespace ompl_scope
         double getGoalKeepRadius() const { return goalKeepRadius_; }
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
         double getMinGoalDistance() const { return minGoalDist_; }
+        /** \brief Cost and fly the route the vehicle will take: skip leading skeleton nodes it sees
+            past and the candidate node when the viewpoint is seen from the node before it (false:
+            the whole node chain, as sessions 1-5). */
+        void setTrimRoute(bool v) { trimRoute_ = v; }
+        /** \brief See setTrimRoute(). */
+        bool getTrimRoute() const { return trimRoute_; }
+        /** \brief Weight of the second leg in the proximal cost: C_pos of the candidate plus this
+            times the time from its viewpoint on to the nearest other candidate's (0: the paper's
+            one-step rule). */
+        void setLookahead(double v) { lookahead_ = v; }
+        /** \brief See setLookahead(). */
+        double getLookahead() const { return lookahead_; }
         void setUsePir(bool v) { usePir_ = v; }
         bool getUsePir() const { return usePir_; }
         void setUseRsp(bool v) { useRsp_ = v; }
@@ -117,11 +145,13 @@ namespace ompl_scope
             const FrontierCluster *cluster{nullptr};
             const Viewpoint *vp{nullptr};
             double cost{0.0};
+            Eigen::Vector3d arrive{0, 0, 0};  // unit direction of the route's last segment
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);
         bool bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const;
         std::vector<Eigen::Vector3d> nodePath(const GraphSearch &gs, int node) const;
+        std::vector<Eigen::Vector3d> route(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c);
         bool proximal(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &hops,
                       const std::vector<int> &activated, Candidate &out);
         bool regionSequence(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &activated,
@@ -141,6 +171,13 @@ namespace ompl_scope
         double goalKeepRadius_{0.0};  // off: 0.5 (nearest frontier's) halved the goal changes but did not pay (README)
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
+        bool trimRoute_{false};
+        double lookahead_{0.0};
+
+        // Per iteration: the search start and which nodes are seen from it (segment checks are
+        // the costly part of a route; candidates share their first nodes).
+        Eigen::Vector3d routeStart_{0, 0, 0};
+        std::map<int, bool> seenFromStart_;
 
         const Esdf *esdf_{nullptr};
         std::unique_ptr<DistanceSource> source_;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 namespace ompl_scope
 {
@@ -75,6 +76,63 @@ namespace ompl_scope
         return out;
     }
 
+    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n, const std::function<bool(std::size_t)> &seenFromVehicle,
+                                                       const std::function<bool(std::size_t)> &seesViewpoint,
+                                                       const std::function<bool()> &viewpointSeenFromVehicle, bool trim)
+    {
+        std::size_t first = 0, last = n;
+        while (first + 1 < last && first < 3 && seenFromVehicle(first + 1))
+            ++first;
+        if (trim && last >= first + 2 && seesViewpoint(last - 2))
+            --last;  // the viewpoint is seen before its node: no detour to the node and back
+        if (trim && last == first + 1 && viewpointSeenFromVehicle())
+            last = first;
+        return {first, last};
+    }
+
+    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
+                                          double vMax, double aMax)
+    {
+        std::vector<double> next(vp.size(), 0.0);
+        for (std::size_t i = 0; i < vp.size(); ++i)
+        {
+            double best = -1.0;
+            for (std::size_t j = 0; j < vp.size(); ++j)
+            {
+                const Eigen::Vector3d d = vp[j] - vp[i];
+                const double len = d.norm();
+                if (j == i || len < 1e-9)
+                    continue;
+                const double t = len / vMax + scopeInitTime(arrive[i] * vMax, d / len, vMax, aMax);
+                if (best < 0.0 || t < best)
+                    best = t;
+            }
+            next[i] = std::max(0.0, best);
+        }
+        return next;
+    }
+
+    std::vector<Eigen::Vector3d> ScopePlanner::route(const PlanningContext &ctx, const GraphSearch &gs,
+                                                     const Candidate &c)
+    {
+        const std::vector<int> ids = gs.pathTo(c.node);
+        auto pos = [&](std::size_t i) { return graph_->nodes()[ids[i]].position; };
+        auto seen = [&](std::size_t i) {
+            // Candidates share their first nodes: each is tested once per iteration.
+            auto it = seenFromStart_.find(ids[i]);
+            if (it == seenFromStart_.end())
+                it = seenFromStart_.emplace(ids[i], ctx.checker.segmentFreeInGrid(routeStart_, pos(i))).first;
+            return it->second;
+        };
+        const auto span = scopeRouteSpan(
+            ids.size(), seen, [&](std::size_t i) { return ctx.checker.segmentFreeInGrid(pos(i), c.vp->position); },
+            [&] { return ctx.checker.segmentFreeInGrid(routeStart_, c.vp->position); }, trimRoute_);
+        std::vector<Eigen::Vector3d> out;
+        for (std::size_t i = span.first; i < span.second; ++i)
+            out.push_back(pos(i));
+        return out;
+    }
+
     bool ScopePlanner::proximal(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &hops,
                                 const std::vector<int> &activated, Candidate &out)
     {
@@ -89,17 +147,30 @@ namespace ompl_scope
             if (!bestViewpoint(ctx, id, c))
                 continue;
             std::vector<Eigen::Vector3d> path{p};
-            for (const auto &q : nodePath(gs, id))
+            for (const auto &q : trimRoute_ ? route(ctx, gs, c) : nodePath(gs, id))
                 path.push_back(q);
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
-            // Stay on the current goal unless another is better by the margin (no oscillation).
-            if (haveGoal_ && (c.vp->position - goal_).norm() < 1.0)
-                c.cost *= 1.0 - switchMargin_;
+            const Eigen::Vector3d last = path.back() - path[path.size() - 2];
+            c.arrive = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
             cands.push_back(c);
         }
         if (cands.empty())
             return false;
+        if (lookahead_ > 0.0)
+        {
+            // A two-viewpoint sequence: the planner should not fly past a viewpoint it must come back to.
+            std::vector<Eigen::Vector3d> pts, dirs;
+            for (const Candidate &c : cands)
+                pts.push_back(c.vp->position), dirs.push_back(c.arrive);
+            const std::vector<double> next = scopeNextLegTimes(pts, dirs, lim.v_max, lim.a_max);
+            for (std::size_t i = 0; i < cands.size(); ++i)
+                cands[i].cost += lookahead_ * next[i];
+        }
+        // Stay on the current goal unless another is better by the margin (no oscillation).
+        for (Candidate &c : cands)
+            if (haveGoal_ && (c.vp->position - goal_).norm() < 1.0)
+                c.cost *= 1.0 - switchMargin_;
         if (usePir_)
         {
             // Isolated regions first: finish them now rather than come back later.
@@ -148,14 +219,7 @@ namespace ompl_scope
         if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
             return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, c.node};
         PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
-        // Path hint along the skeleton; leading nodes the vehicle already sees are skipped.
-        std::vector<Eigen::Vector3d> nodes = nodePath(gs, c.node);
-        const Eigen::Vector3d p =
-            ctx.checker.searchStart(ctx.state.position).value_or(ctx.checker.snapToCell(ctx.state.position));
-        std::size_t skip = 0;
-        while (skip + 1 < nodes.size() && skip < 3 && ctx.checker.segmentFreeInGrid(p, nodes[skip + 1]))
-            ++skip;
-        r.path.assign(nodes.begin() + skip, nodes.end());
+        r.path = route(ctx, gs, c);  // the path hint along the skeleton
         haveGoal_ = true;
         goalCluster_ = c.cluster->id;
         goal_ = c.vp->position;

@@ -51,6 +51,8 @@ namespace
         {"use_pp", "proximal planner (0: region-sequence planner every iteration, \"w/o PP\")"},
         {"goal_keep_radius", "keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0: only while the target cluster keeps its id)"},
         {"graph", "skeleton, or gvd (the \"w/o SG\" ablation)"},
+        {"trim_route", "cost and fly the route without skeleton nodes the vehicle sees past, and without the detour to the candidate node"},
+        {"lookahead", "weight of the second leg (time on to the nearest other candidate) in the proximal cost (0: the paper's one-step rule)"},
         // nearest_frontier, fuel, faep
         {"w_dir", "weight of the heading change in the cost (s/rad)"},
         {"min_candidate_dist", "viewpoints closer than this to the vehicle are skipped (m)"},

@@ -44,6 +44,53 @@ TEST(ScopeCost, PositionCostMatchesEquation)
     EXPECT_NEAR(scopePositionCost(back, Eigen::Vector3d(2, 0, 0), vmax, amax, vz), 4.0 / vmax + tBack, 1e-12);
 }
 
+TEST(ScopeCost, NextLegIsTheCheapestOnwardViewpoint)
+{
+    const double vmax = 2.0, amax = 3.0;
+    // A at 0, B at 2, C at 5 on the x axis, each arrived at along +x.
+    const std::vector<Eigen::Vector3d> vp{{0, 0, 0}, {2, 0, 0}, {5, 0, 0}};
+    const std::vector<Eigen::Vector3d> dir(3, Eigen::Vector3d(1, 0, 0));
+    const std::vector<double> next = scopeNextLegTimes(vp, dir, vmax, amax);
+    ASSERT_EQ(next.size(), 3u);
+    EXPECT_NEAR(next[0], 1.0, 1e-12);  // on to B: 2 m straight ahead
+    // B: on to C (1.5 s ahead) beats back to A (1 s plus the reversal 2 v / a).
+    EXPECT_NEAR(next[1], 1.5, 1e-12);
+    // C: everything is behind; B is nearer: 1.5 s + 4/3 s.
+    EXPECT_NEAR(next[2], 1.5 + 4.0 / 3.0, 1e-12);
+    // Alone, or with a coincident viewpoint only: no second leg.
+    EXPECT_EQ(scopeNextLegTimes({{1, 1, 1}}, {Eigen::Vector3d::Zero()}, vmax, amax)[0], 0.0);
+    EXPECT_EQ(scopeNextLegTimes({{1, 1, 1}, {1, 1, 1}}, std::vector<Eigen::Vector3d>(2, Eigen::Vector3d::Zero()),
+                                vmax, amax)[0],
+              0.0);
+}
+
+TEST(ScopeRoute, SpanSkipsSeenNodesAndTheDetourToTheCandidateNode)
+{
+    // Five nodes 0..4; the vehicle sees nodes 0..2; the viewpoint is seen from node 3 (and 4).
+    auto seenFromVehicle = [](std::size_t i) { return i <= 2; };
+    auto seesVp = [](std::size_t i) { return i >= 3; };
+    auto vpFromVehicle = [] { return false; };
+    // Without trimming: nodes 2, 3, 4 (two leading nodes skipped).
+    auto span = scopeRouteSpan(5, seenFromVehicle, seesVp, vpFromVehicle, false);
+    EXPECT_EQ(span.first, 2u);
+    EXPECT_EQ(span.second, 5u);
+    // Trimmed: node 4 is a detour, the viewpoint is seen from node 3.
+    span = scopeRouteSpan(5, seenFromVehicle, seesVp, vpFromVehicle, true);
+    EXPECT_EQ(span.first, 2u);
+    EXPECT_EQ(span.second, 4u);
+    // At most three leading nodes are skipped (bounded segment tests).
+    span = scopeRouteSpan(6, [](std::size_t) { return true; }, [](std::size_t) { return false; }, vpFromVehicle, false);
+    EXPECT_EQ(span.first, 3u);
+    // One node left and the viewpoint in sight: fly straight to it.
+    span = scopeRouteSpan(2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; },
+                          true);
+    EXPECT_EQ(span.first, span.second);
+    // ... but not without trimming.
+    span = scopeRouteSpan(2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; },
+                          false);
+    EXPECT_EQ(span.second - span.first, 1u);
+}
+
 namespace
 {
     // A grid field that is 1 everywhere (so each cell is a plateau maximum), with nodes placed by
@@ -103,7 +150,8 @@ TEST(ScopePlanner, DeclaresThePapersParameters)
     auto si = std::make_shared<ExplorationSpaceInformation>(space);
     ScopePlanner p(si);
     for (const char *name : {"downsample", "d_thr", "d_conn", "theta_thr", "d_init", "d_max", "d_prox", "n_thr", "t_size",
-                             "alpha", "beta", "iso_threshold", "k", "use_pir", "use_rsp", "use_pp", "graph"})
+                             "alpha", "beta", "iso_threshold", "k", "use_pir", "use_rsp", "use_pp", "graph", "trim_route",
+                             "lookahead"})
         EXPECT_TRUE(p.params().hasParam(name)) << name;
     EXPECT_TRUE(p.params().setParam("graph", "gvd"));
     EXPECT_EQ(p.getGraph(), "gvd");
