@@ -171,8 +171,8 @@ namespace ompl_scope
         double goalKeepRadius_{0.0};  // off: 0.5 (nearest frontier's) halved the goal changes but did not pay (README)
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
-        bool trimRoute_{false};
-        double lookahead_{0.0};
+        bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
+        double lookahead_{0.5};
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).
