@@ -76,46 +76,82 @@ namespace ompl_scope
         int rspRuns() const { return rspRuns_; }
 
         // Parameters (declared with declareParam; see ScopePlanner.md).
+        /** \brief N: the distance field is downsampled N times for node detection. */
         void setDownsample(int n) { sk_.downsample = n; }
+        /** \brief See setDownsample(). */
         int getDownsample() const { return sk_.downsample; }
+        /** \brief d_thr: minimum distance between two skeleton nodes (m). */
         void setDThr(double v) { sk_.d_thr = v; }
+        /** \brief See setDThr(). */
         double getDThr() const { return sk_.d_thr; }
+        /** \brief d_conn: longest skeleton edge (m). */
         void setDConn(double v) { sk_.d_conn = v; }
+        /** \brief See setDConn(). */
         double getDConn() const { return sk_.d_conn; }
+        /** \brief θ_thr: smallest angle between a new edge and the node's other edges (deg). */
         void setThetaThr(double v) { sk_.theta_thr_deg = v; }
+        /** \brief See setThetaThr(). */
         double getThetaThr() const { return sk_.theta_thr_deg; }
+        /** \brief Nodes need at least this clearance (m). */
         void setMinClearance(double v) { sk_.min_clearance = v; }
+        /** \brief See setMinClearance(). */
         double getMinClearance() const { return sk_.min_clearance; }
+        /** \brief d_init: how far from its origin a probe may enter unknown space (m). */
         void setDInit(double v) { reg_.probe.d_init = v; }
+        /** \brief See setDInit(). */
         double getDInit() const { return reg_.probe.d_init; }
+        /** \brief D_max: deepest unknown a probe measures (m). */
         void setDMax(double v) { reg_.probe.D_max = v; }
+        /** \brief See setDMax(). */
         double getDMax() const { return reg_.probe.D_max; }
+        /** \brief D_prox: node pairs farther apart on the graph are never merged (m). */
         void setDProx(double v) { reg_.D_prox = v; }
+        /** \brief See setDProx(). */
         double getDProx() const { return reg_.D_prox; }
+        /** \brief N_thr: crossing probes that join two nodes into one region. */
         void setNThr(int v) { reg_.N_thr = v; }
+        /** \brief See setNThr(). */
         int getNThr() const { return reg_.N_thr; }
+        /** \brief T_size: regions with more nodes are split by k-means. */
         void setTSize(int v) { reg_.T_size = v; }
+        /** \brief See setTSize(). */
         int getTSize() const { return reg_.T_size; }
+        /** \brief α: weight of external connections in S_iso. */
         void setAlpha(double v) { reg_.alpha = v; }
+        /** \brief See setAlpha(). */
         double getAlpha() const { return reg_.alpha; }
+        /** \brief β: weight of the unknown depth in S_iso (1/m). */
         void setBeta(double v) { reg_.beta = v; }
+        /** \brief See setBeta(). */
         double getBeta() const { return reg_.beta; }
+        /** \brief S_iso above which a region is an isolated pocket to finish first. */
         void setIsoThreshold(double v) { isoThr_ = v; }
+        /** \brief See setIsoThreshold(). */
         double getIsoThreshold() const { return isoThr_; }
+        /** \brief k: start nodes are the k nearest visible nodes. */
         void setK(int v) { kStart_ = v; }
+        /** \brief See setK(). */
         int getK() const { return kStart_; }
+        /** \brief Start nodes lie within this distance (m). */
         void setStartRange(double v) { startRange_ = v; }
+        /** \brief See setStartRange(). */
         double getStartRange() const { return startRange_; }
+        /** \brief Frontier samples are assigned to nodes within this distance (m). */
         void setAssignRange(double v) { assignRange_ = v; }
+        /** \brief See setAssignRange(). */
         double getAssignRange() const { return assignRange_; }
+        /** \brief Cost cut of a candidate within 1 m of the current goal (goal stability). */
         void setSwitchMargin(double v) { switchMargin_ = v; }
+        /** \brief See setSwitchMargin(). */
         double getSwitchMargin() const { return switchMargin_; }
         /** \brief Keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0:
             only while the target cluster keeps its id). */
         void setGoalKeepRadius(double v) { goalKeepRadius_ = v; }
         /** \brief See setGoalKeepRadius(). */
         double getGoalKeepRadius() const { return goalKeepRadius_; }
+        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
+        /** \brief See setMinGoalDistance(). */
         double getMinGoalDistance() const { return minGoalDist_; }
         /** \brief Cost and fly the route the vehicle will take: skip leading skeleton nodes it sees
             past and the candidate node when the viewpoint is seen from the node before it (false:
@@ -129,13 +165,21 @@ namespace ompl_scope
         void setLookahead(double v) { lookahead_ = v; }
         /** \brief See setLookahead(). */
         double getLookahead() const { return lookahead_; }
+        /** \brief Isolation priority (false: the "w/o PIR" ablation). */
         void setUsePir(bool v) { usePir_ = v; }
+        /** \brief See setUsePir(). */
         bool getUsePir() const { return usePir_; }
+        /** \brief Region-sequence planner (false: greedy, "w/o RSP"). */
         void setUseRsp(bool v) { useRsp_ = v; }
+        /** \brief See setUseRsp(). */
         bool getUseRsp() const { return useRsp_; }
+        /** \brief Proximal planner (false: the region-sequence planner every iteration, "w/o PP"). */
         void setUsePp(bool v) { usePp_ = v; }
+        /** \brief See setUsePp(). */
         bool getUsePp() const { return usePp_; }
+        /** \brief "skeleton", or "gvd" (the "w/o SG" ablation); throws on anything else. */
         void setGraph(std::string g);
+        /** \brief See setGraph(). */
         std::string getGraph() const { return sk_.gvd ? "gvd" : "skeleton"; }
 
     private:
