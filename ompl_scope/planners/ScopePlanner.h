@@ -32,6 +32,10 @@ namespace ompl_scope
                                                        const std::function<bool(std::size_t)> &seesViewpoint,
                                                        const std::function<bool()> &viewpointSeenFromVehicle, bool trim);
 
+    /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive. */
+    double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
+                            double vMax, double aMax);
+
     /** \brief Second leg of a two-viewpoint sequence: for each viewpoint i, the time on to the nearest
         other one (straight line at vMax plus t_init for turning from the unit arrival direction
         arrive[i] flown at vMax); 0 when there is no other. */
@@ -189,7 +193,6 @@ namespace ompl_scope
             const FrontierCluster *cluster{nullptr};
             const Viewpoint *vp{nullptr};
             double cost{0.0};
-            Eigen::Vector3d arrive{0, 0, 0};  // unit direction of the route's last segment
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace ompl_scope
 {
@@ -90,25 +91,29 @@ namespace ompl_scope
         return {first, last};
     }
 
+    double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
+                            double vMax, double aMax)
+    {
+        double best = -1.0;
+        for (std::size_t j = 0; j < vp.size(); ++j)
+        {
+            const Eigen::Vector3d d = vp[j] - vp[i];
+            const double len = d.norm();
+            if (j == i || len < 1e-9)
+                continue;
+            const double t = len / vMax + scopeInitTime(arrive * vMax, d / len, vMax, aMax);
+            if (best < 0.0 || t < best)
+                best = t;
+        }
+        return std::max(0.0, best);
+    }
+
     std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
                                           double vMax, double aMax)
     {
         std::vector<double> next(vp.size(), 0.0);
         for (std::size_t i = 0; i < vp.size(); ++i)
-        {
-            double best = -1.0;
-            for (std::size_t j = 0; j < vp.size(); ++j)
-            {
-                const Eigen::Vector3d d = vp[j] - vp[i];
-                const double len = d.norm();
-                if (j == i || len < 1e-9)
-                    continue;
-                const double t = len / vMax + scopeInitTime(arrive[i] * vMax, d / len, vMax, aMax);
-                if (best < 0.0 || t < best)
-                    best = t;
-            }
-            next[i] = std::max(0.0, best);
-        }
+            next[i] = scopeNextLegTime(vp, i, arrive[i], vMax, aMax);
         return next;
     }
 
@@ -139,6 +144,7 @@ namespace ompl_scope
         const VehicleLimits &lim = ctx.problem.vehicle;
         const Eigen::Vector3d p = ctx.state.position;
         std::vector<Candidate> cands;
+        std::vector<Eigen::Vector3d> vps;
         for (int id : activated)
         {
             if (hops[id] < 0 || hops[id] >= 3)  // h_skel < 3
@@ -146,46 +152,78 @@ namespace ompl_scope
             Candidate c;
             if (!bestViewpoint(ctx, id, c))
                 continue;
-            std::vector<Eigen::Vector3d> path{p};
-            for (const auto &q : trimRoute_ ? route(ctx, gs, c) : nodePath(gs, id))
-                path.push_back(q);
-            path.push_back(c.vp->position);
-            c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
-            const Eigen::Vector3d last = path.back() - path[path.size() - 2];
-            c.arrive = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
             cands.push_back(c);
+            vps.push_back(c.vp->position);
         }
         if (cands.empty())
             return false;
-        if (lookahead_ > 0.0)
-        {
-            // A two-viewpoint sequence: the planner should not fly past a viewpoint it must come back to.
-            std::vector<Eigen::Vector3d> pts, dirs;
-            for (const Candidate &c : cands)
-                pts.push_back(c.vp->position), dirs.push_back(c.arrive);
-            const std::vector<double> next = scopeNextLegTimes(pts, dirs, lim.v_max, lim.a_max);
-            for (std::size_t i = 0; i < cands.size(); ++i)
-                cands[i].cost += lookahead_ * next[i];
-        }
-        // Stay on the current goal unless another is better by the margin (no oscillation).
-        for (Candidate &c : cands)
-            if (haveGoal_ && (c.vp->position - goal_).norm() < 1.0)
-                c.cost *= 1.0 - switchMargin_;
+        // Isolated regions first (PIR): finish them now rather than come back later.
+        std::vector<std::size_t> pool;
         if (usePir_)
-        {
-            // Isolated regions first: finish them now rather than come back later.
-            std::vector<Candidate> iso;
-            for (const auto &c : cands)
+            for (std::size_t i = 0; i < cands.size(); ++i)
             {
-                auto r = regions_.regionOf.find(c.node);
+                auto r = regions_.regionOf.find(cands[i].node);
                 if (r != regions_.regionOf.end() && regions_.regions[r->second].s_iso > isoThr_)
-                    iso.push_back(c);
+                    pool.push_back(i);
             }
-            if (!iso.empty())
-                cands.swap(iso);
+        if (pool.empty())
+            for (std::size_t i = 0; i < cands.size(); ++i)
+                pool.push_back(i);
+        auto nearGoal = [&](const Candidate &c) { return haveGoal_ && (c.vp->position - goal_).norm() < 1.0; };
+        // The exact cost needs the route's segment tests, so candidates are costed in the order of a
+        // lower bound (straight line, no turns, nearest neighbour as the next leg) and the search
+        // stops when the bound exceeds the best cost: the same choice as costing all of them.
+        std::vector<double> bound(cands.size(), 0.0);
+        for (std::size_t i : pool)
+        {
+            const Eigen::Vector3d d = vps[i] - p;
+            double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
+            if (lookahead_ > 0.0)
+            {
+                double nn = -1.0;
+                for (std::size_t j = 0; j < vps.size(); ++j)
+                {
+                    const double len = (vps[j] - vps[i]).norm();
+                    if (j != i && len >= 1e-9 && (nn < 0.0 || len < nn))
+                        nn = len;
+                }
+                b += lookahead_ * std::max(0.0, nn) / lim.v_max;
+            }
+            if (nearGoal(cands[i]))
+                b *= 1.0 - switchMargin_;
+            bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
         }
-        out = *std::min_element(cands.begin(), cands.end(),
-                                [](const Candidate &a, const Candidate &b) { return a.cost < b.cost; });
+        std::stable_sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
+        std::size_t best = pool.front();
+        double bestCost = std::numeric_limits<double>::infinity();
+        for (std::size_t i : pool)
+        {
+            if (bound[i] > bestCost)
+                break;
+            Candidate &c = cands[i];
+            std::vector<Eigen::Vector3d> path{p};
+            for (const auto &q : trimRoute_ ? route(ctx, gs, c) : nodePath(gs, c.node))
+                path.push_back(q);
+            path.push_back(c.vp->position);
+            c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
+            if (lookahead_ > 0.0)
+            {
+                // A two-viewpoint sequence: do not fly past a viewpoint that must be come back to.
+                const Eigen::Vector3d last = path.back() - path[path.size() - 2];
+                const Eigen::Vector3d arrive =
+                    last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
+                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive, lim.v_max, lim.a_max);
+            }
+            // Stay on the current goal unless another is better by the margin (no oscillation).
+            if (nearGoal(c))
+                c.cost *= 1.0 - switchMargin_;
+            if (c.cost < bestCost || (c.cost == bestCost && i < best))
+            {
+                bestCost = c.cost;
+                best = i;
+            }
+        }
+        out = cands[best];
         return true;
     }
 
