@@ -193,6 +193,8 @@ namespace ompl_scope
             const FrontierCluster *cluster{nullptr};
             const Viewpoint *vp{nullptr};
             double cost{0.0};
+            bool routed{false};                  // route holds route(): costed with trim_route
+            std::vector<Eigen::Vector3d> route;  // skeleton nodes flown to vp (the flight hint)
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);

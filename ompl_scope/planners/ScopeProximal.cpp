@@ -91,21 +91,34 @@ namespace ompl_scope
         return {first, last};
     }
 
+    namespace
+    {
+        // Smallest f(d, |d|) over the other viewpoints j (d = vp[j] - vp[i], coincident ones
+        // skipped), 0 when there is none: the next leg and its lower bound share it.
+        template <typename F>
+        double minOverOthers(const std::vector<Eigen::Vector3d> &vp, std::size_t i, F f)
+        {
+            double best = -1.0;
+            for (std::size_t j = 0; j < vp.size(); ++j)
+            {
+                const Eigen::Vector3d d = vp[j] - vp[i];
+                const double len = d.norm();
+                if (j == i || len < 1e-9)
+                    continue;
+                const double t = f(d, len);
+                if (best < 0.0 || t < best)
+                    best = t;
+            }
+            return std::max(0.0, best);
+        }
+    }  // namespace
+
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
                             double vMax, double aMax)
     {
-        double best = -1.0;
-        for (std::size_t j = 0; j < vp.size(); ++j)
-        {
-            const Eigen::Vector3d d = vp[j] - vp[i];
-            const double len = d.norm();
-            if (j == i || len < 1e-9)
-                continue;
-            const double t = len / vMax + scopeInitTime(arrive * vMax, d / len, vMax, aMax);
-            if (best < 0.0 || t < best)
-                best = t;
-        }
-        return std::max(0.0, best);
+        return minOverOthers(vp, i, [&](const Eigen::Vector3d &d, double len) {
+            return len / vMax + scopeInitTime(arrive * vMax, d / len, vMax, aMax);
+        });
     }
 
     std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
@@ -179,16 +192,7 @@ namespace ompl_scope
             const Eigen::Vector3d d = vps[i] - p;
             double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
             if (lookahead_ > 0.0)
-            {
-                double nn = -1.0;
-                for (std::size_t j = 0; j < vps.size(); ++j)
-                {
-                    const double len = (vps[j] - vps[i]).norm();
-                    if (j != i && len >= 1e-9 && (nn < 0.0 || len < nn))
-                        nn = len;
-                }
-                b += lookahead_ * std::max(0.0, nn) / lim.v_max;
-            }
+                b += lookahead_ * minOverOthers(vps, i, [](const Eigen::Vector3d &, double len) { return len; }) / lim.v_max;
             if (nearGoal(cands[i]))
                 b *= 1.0 - switchMargin_;
             bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
@@ -202,7 +206,12 @@ namespace ompl_scope
                 break;
             Candidate &c = cands[i];
             std::vector<Eigen::Vector3d> path{p};
-            for (const auto &q : trimRoute_ ? route(ctx, gs, c) : nodePath(gs, c.node))
+            if (trimRoute_)
+            {
+                c.route = route(ctx, gs, c);
+                c.routed = true;
+            }
+            for (const auto &q : trimRoute_ ? c.route : nodePath(gs, c.node))
                 path.push_back(q);
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
@@ -257,7 +266,7 @@ namespace ompl_scope
         if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
             return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, c.node};
         PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
-        r.path = route(ctx, gs, c);  // the path hint along the skeleton
+        r.path = c.routed ? c.route : route(ctx, gs, c);  // the path hint along the skeleton
         haveGoal_ = true;
         goalCluster_ = c.cluster->id;
         goal_ = c.vp->position;

@@ -5,6 +5,7 @@
 #include "ompl_scope/planners/FaepPlanner.h"
 #include "ompl_scope/planners/FuelPlanner.h"
 #include "ompl_scope/trajectory/Trajectory.h"
+#include "tests/util/HandMadeWorld.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
@@ -17,60 +18,7 @@ namespace ob = ompl::base;
 namespace
 {
     // A corridor x in [0, 14], y in [0, 3], z in [0, 2]: known free except unknown pillars.
-    struct World
-    {
-        Problem problem;
-        ExplorationMap map;
-        OctomapMirror mirror{map};
-        ob::SpaceInformationPtr si;
-        std::shared_ptr<MapValidityChecker> checker;
-        DepthCamera camera{SensorConfig()};
-        FrontierManager frontier;
-        Blacklist blacklist;
-        StageTimer timer;
-        MapUpdate changes;
-        explicit World(const Box3 &b, const FrontierConfig &fc = FrontierConfig())
-          : problem(makeProblem(b))
-          , map(GridGeometry::fromBox(b, 0.1), b)
-          , si(std::make_shared<ExplorationSpaceInformation>(makeExplorationStateSpace(b)))
-          , frontier(map, camera, 0.2, fc)
-        {
-            const GridGeometry &g = map.geometry();
-            for (std::size_t i = 0; i < g.size(); ++i)
-                map.set(g.cellOfIndex(i), Voxel::Free);
-            map.trackClearance(problem.vehicle.radius);
-            checker = std::make_shared<MapValidityChecker>(si, map, mirror, problem.vehicle.radius);
-        }
-        static Problem makeProblem(const Box3 &b)
-        {
-            Problem p;
-            p.map_bounds = b;
-            p.task_box = b;
-            return p;
-        }
-        // Unknown column of side s (m) centred at (x, y), full height.
-        void pillar(double x, double y, double s)
-        {
-            const GridGeometry &g = map.geometry();
-            const Cell lo = g.cellOf({x - s / 2 + 0.01, y - s / 2 + 0.01, 0.0});
-            const Cell hi = g.cellOf({x + s / 2 - 0.01, y + s / 2 - 0.01, 1.99});
-            for (int z = lo.z(); z <= hi.z(); ++z)
-                for (int yy = lo.y(); yy <= hi.y(); ++yy)
-                    for (int xx = lo.x(); xx <= hi.x(); ++xx)
-                        map.set(Cell(xx, yy, z), Voxel::Unknown);
-        }
-        void commit()
-        {
-            changes = map.commit();
-            mirror.apply(changes);
-            frontier.update(changes);
-        }
-        PlanningContext context(const VehicleState &s)
-        {
-            return PlanningContext{problem, map,       frontier, nullptr, *checker, blacklist, camera,
-                                   changes, s,         timer,    0.0,     nullptr};
-        }
-    };
+    using World = fixtures::HandMadeWorld;
 
     const Box3 kCorridor{{0, 0, 0}, {14, 3, 2}};
 

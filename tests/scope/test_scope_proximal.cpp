@@ -1,0 +1,95 @@
+// SCOPE's proximal planner through plan() on a hand-made map: a walled corridor with an unknown
+// pillar on each side of the vehicle. The choice must minimise C_pos for the vehicle's velocity
+// (t_init charges a reversal), and blacklisted viewpoints are never targeted.
+#include "ompl_scope/planners/ScopePlanner.h"
+#include "tests/util/HandMadeWorld.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+using namespace ompl_scope;
+namespace ob = ompl::base;
+
+namespace
+{
+    // Corridor x in [0, 20], y in [0, 3], z in [0, 2], walled, known free but for unknown pillars.
+    using World = fixtures::HandMadeWorld;
+
+    const Box3 kCorridor{{0, 0, 0}, {20, 3, 2}};
+
+    VehicleState at(double x, double vx)
+    {
+        VehicleState s;
+        s.position = Eigen::Vector3d(x, 1.5, 1.0);
+        s.velocity = Eigen::Vector3d(vx, 0, 0);
+        return s;
+    }
+
+    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5)
+    {
+        ScopePlanner p(w.si);
+        p.setLookahead(lookahead);
+        return p.plan(w.context(s));
+    }
+}  // namespace
+
+TEST(ScopeProximal, ChoiceMinimisesPositionCostForTheVehiclesVelocity)
+{
+    // The candidates and their routes depend on the vehicle's position only, C_pos also on its
+    // velocity: so the goal chosen at velocity v must cost, at v, no more than the goal chosen at
+    // rest (and the other way round). With lookahead 0 the proximal cost is C_pos of the flight
+    // hint. Pillars 4.5 m behind and 1.5 m ahead of the vehicle (x = 13.5); flying +x at v_max the
+    // choice flips from the nearer viewpoint behind to one ahead (turning back costs 2 v / a).
+    World w(kCorridor, true);
+    w.pillar(9.0, 1.5, 0.6);
+    w.pillar(15.0, 1.5, 0.6);
+    w.commit();
+    ASSERT_EQ(w.frontier.clusters().size(), 2u);
+    const VehicleLimits &lim = w.problem.vehicle;
+    const double x0 = 13.5;
+    auto cost = [&](const PlanResult &r, double vx) {
+        std::vector<Eigen::Vector3d> route{at(x0, 0.0).position};
+        route.insert(route.end(), r.path.begin(), r.path.end());
+        route.push_back(r.goal);
+        return scopePositionCost(route, Eigen::Vector3d(vx, 0, 0), lim.v_max, lim.a_max, lim.v_max);
+    };
+    const PlanResult rest = planOnce(w, at(x0, 0.0), 0.0);
+    const PlanResult fwd = planOnce(w, at(x0, lim.v_max), 0.0);
+    const PlanResult bwd = planOnce(w, at(x0, -lim.v_max), 0.0);
+    for (const PlanResult *r : {&rest, &fwd, &bwd})
+    {
+        ASSERT_EQ(r->status, PlanResult::Status::Goal);
+        EXPECT_FALSE(w.blacklist.contains(r->goal));
+        EXPECT_GE((r->goal - at(x0, 0.0).position).norm(), 0.75);  // min_goal_distance
+        // The hint runs along skeleton edges (collision-checked); its ends are left to the
+        // trajectory stage, which validates and shortcuts the whole path.
+        for (std::size_t i = 1; i < r->path.size(); ++i)
+            EXPECT_TRUE(w.checker->segmentFreeInGrid(r->path[i - 1], r->path[i])) << "leg " << i;
+    }
+    EXPECT_LE(cost(rest, 0.0), cost(fwd, 0.0) + 1e-9);
+    EXPECT_LE(cost(fwd, lim.v_max), cost(rest, lim.v_max) + 1e-9);
+    EXPECT_LE(cost(bwd, -lim.v_max), cost(fwd, -lim.v_max) + 1e-9);
+    EXPECT_LE(cost(fwd, lim.v_max), cost(bwd, lim.v_max) + 1e-9);
+    // Not vacuous: the velocity changes the choice.
+    EXPECT_LT(rest.goal.x(), x0);
+    EXPECT_GT(fwd.goal.x(), x0);
+    EXPECT_LT(bwd.goal.x(), x0);
+}
+
+TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
+{
+    // The same map and vehicle at rest, the viewpoint chosen behind blacklisted: the planner
+    // must target another one.
+    World w(kCorridor, true);
+    w.pillar(9.0, 1.5, 0.6);
+    w.pillar(15.0, 1.5, 0.6);
+    w.commit();
+    const PlanResult first = planOnce(w, at(13.5, 0.0));
+    ASSERT_EQ(first.status, PlanResult::Status::Goal);
+    w.blacklist.add(first.goal, 1.0);
+    const PlanResult r = planOnce(w, at(13.5, 0.0));
+    ASSERT_EQ(r.status, PlanResult::Status::Goal);
+    EXPECT_FALSE(w.blacklist.contains(r.goal));
+    EXPECT_GT((r.goal - first.goal).norm(), 1.0);
+}
