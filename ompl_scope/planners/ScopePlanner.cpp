@@ -42,6 +42,11 @@ namespace ompl_scope
                              &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
         declareParam<double>("goal_keep_radius", this, &ScopePlanner::setGoalKeepRadius,
                              &ScopePlanner::getGoalKeepRadius, "0.0:0.05:3.0");
+        declareParam<int>("dither_goals", this, &ScopePlanner::setDitherGoals, &ScopePlanner::getDitherGoals, "0:1:20");
+        declareParam<double>("dither_radius", this, &ScopePlanner::setDitherRadius, &ScopePlanner::getDitherRadius,
+                             "0.1:0.1:5.0");
+        declareParam<double>("dither_gain", this, &ScopePlanner::setDitherGain, &ScopePlanner::getDitherGain,
+                             "0.0:0.5:50.0");
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
@@ -73,6 +78,7 @@ namespace ompl_scope
         rspRuns_ = 0;
         haveGoal_ = false;
         goalCluster_ = -1;
+        recentGoals_.clear();
     }
 
     void ScopePlanner::ensureGraph(const PlanningContext &ctx)

@@ -42,6 +42,12 @@ namespace ompl_scope
     std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
                                           double vMax, double aMax);
 
+    /** \brief True when the goal next would make the last recent.size() + 1 goals (recent: position,
+        coverage when set; at least n of them) lie within radius of their mean while coverage grew
+        less than gain since the first of them: the proximal planner is circling one spot. */
+    bool scopeDithering(const std::vector<std::pair<Eigen::Vector3d, double>> &recent, const Eigen::Vector3d &next,
+                        double coverage, int n, double radius, double gain);
+
     /** \brief Algorithm 2: C_ij = min over node pairs of d_skel (C_0j from the vehicle's search gs),
         an open symmetric TSP from the vehicle (node 0), the tour's first region and its node nearest
         to the vehicle by d_skel. Returns (region index into regs, node id), or (-1, -1). */
@@ -153,6 +159,20 @@ namespace ompl_scope
         void setGoalKeepRadius(double v) { goalKeepRadius_ = v; }
         /** \brief See setGoalKeepRadius(). */
         double getGoalKeepRadius() const { return goalKeepRadius_; }
+        /** \brief Commit on dithering: when this many goals in a row (goal changes over 0.3 m) lay
+            within dither_radius of their mean with less than dither_gain of new coverage, and the
+            next one would too, fly on to the current goal instead (0: off). */
+        void setDitherGoals(int n) { ditherGoals_ = n; }
+        /** \brief See setDitherGoals(). */
+        int getDitherGoals() const { return ditherGoals_; }
+        /** \brief Radius of a dithering area (m); see setDitherGoals(). */
+        void setDitherRadius(double r) { ditherRadius_ = r; }
+        /** \brief See setDitherRadius(). */
+        double getDitherRadius() const { return ditherRadius_; }
+        /** \brief Coverage (m^3) that counts as progress over the dithering goals. */
+        void setDitherGain(double g) { ditherGain_ = g; }
+        /** \brief See setDitherGain(). */
+        double getDitherGain() const { return ditherGain_; }
         /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
         /** \brief See setMinGoalDistance(). */
@@ -222,6 +242,10 @@ namespace ompl_scope
         bool usePir_{true}, useRsp_{true}, usePp_{true};
         bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{0.5};
+        int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
+        double ditherRadius_{1.5};
+        double ditherGain_{2.0};
+        std::vector<std::pair<Eigen::Vector3d, double>> recentGoals_;  // (goal, coverage when set)
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).

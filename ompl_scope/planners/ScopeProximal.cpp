@@ -258,6 +258,23 @@ namespace ompl_scope
         return g1 >= 0.8 * g0 ? yaw : c.vp->yaw;
     }
 
+    bool scopeDithering(const std::vector<std::pair<Eigen::Vector3d, double>> &recent, const Eigen::Vector3d &next,
+                        double coverage, int n, double radius, double gain)
+    {
+        if (n <= 0 || (int)recent.size() < n || coverage - recent.front().second >= gain)
+            return false;
+        Eigen::Vector3d m = next;
+        for (const auto &g : recent)
+            m += g.first;
+        m /= (double)(recent.size() + 1);
+        if ((next - m).norm() > radius)
+            return false;
+        for (const auto &g : recent)
+            if ((g.first - m).norm() > radius)
+                return false;
+        return true;
+    }
+
     PlanResult ScopePlanner::emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
                                   const std::vector<int> &activated)
     {
@@ -265,6 +282,18 @@ namespace ompl_scope
         double dyaw = std::abs(std::remainder(yaw - goalYaw_, 2.0 * M_PI));
         if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
             return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, c.node};
+        const bool moved = !haveGoal_ || (c.vp->position - goal_).norm() > 0.3;
+        // Re-made clusters can offer a slightly different best viewpoint every iteration; circling
+        // them gains nothing (and looks like a livelock): fly on to the current goal first.
+        if (moved && haveGoal_ && ctx.remaining_s > 0.0 && !ctx.blacklist.contains(goal_) &&
+            scopeDithering(recentGoals_, c.vp->position, ctx.map.coverage(), ditherGoals_, ditherRadius_, ditherGain_))
+            return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, goalCluster_};
+        if (moved && ditherGoals_ > 0)
+        {
+            recentGoals_.emplace_back(c.vp->position, ctx.map.coverage());
+            if ((int)recentGoals_.size() > ditherGoals_)
+                recentGoals_.erase(recentGoals_.begin());
+        }
         PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
         r.path = c.routed ? c.route : route(ctx, gs, c);  // the path hint along the skeleton
         haveGoal_ = true;

@@ -52,6 +52,9 @@ namespace
         {"goal_keep_radius", "keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0: only while the target cluster keeps its id)"},
         {"graph", "skeleton, or gvd (the \"w/o SG\" ablation)"},
         {"trim_route", "cost and fly the route without skeleton nodes the vehicle sees past, and without the detour to the candidate node"},
+        {"dither_goals", "commit on dithering: after this many goal changes within dither_radius without dither_gain of coverage, fly on to the current goal (0: off)"},
+        {"dither_radius", "radius of a dithering area (m)"},
+        {"dither_gain", "coverage that counts as progress over the dithering goals (m^3)"},
         {"lookahead", "weight of the second leg (time on to the nearest other candidate) in the proximal cost (0: the paper's one-step rule)"},
         // nearest_frontier, fuel, faep
         {"w_dir", "weight of the heading change in the cost (s/rad)"},

@@ -107,6 +107,24 @@ namespace
     };
 }  // namespace
 
+TEST(ScopeDither, CirclingOneSpotWithoutCoverageIsDithering)
+{
+    using Goals = std::vector<std::pair<Eigen::Vector3d, double>>;
+    // Four goals on a 1 m circle, 1 m^3 gained since the first: the fifth at the centre dithers.
+    const Goals ring{{{1, 0, 0}, 10.0}, {{0, 1, 0}, 10.5}, {{-1, 0, 0}, 10.8}, {{0, -1, 0}, 11.0}};
+    const Eigen::Vector3d centre(0, 0, 0);
+    EXPECT_TRUE(scopeDithering(ring, centre, 11.0, 4, 1.5, 2.0));
+    // Progress breaks it: 2 m^3 since the first goal.
+    EXPECT_FALSE(scopeDithering(ring, centre, 12.0, 4, 1.5, 2.0));
+    // A next goal away from the spot (mean shifts, the far goal is outside 1.5 m) is not dithering.
+    EXPECT_FALSE(scopeDithering(ring, Eigen::Vector3d(4, 0, 0), 11.0, 4, 1.5, 2.0));
+    // Too few goals yet, and 0 turns it off.
+    EXPECT_FALSE(scopeDithering(Goals(ring.begin() + 1, ring.end()), centre, 11.0, 4, 1.5, 2.0));
+    EXPECT_FALSE(scopeDithering(ring, centre, 11.0, 0, 1.5, 2.0));
+    // A wider circle than the radius is not one spot.
+    EXPECT_FALSE(scopeDithering(ring, centre, 11.0, 4, 0.9, 2.0));
+}
+
 TEST(ScopeRsp, TargetOnHandMadeGraph)
 {
     // A 20 m line of nodes 1 m apart. Regions: A around x = 3 and B around x = 6 on one side of the
