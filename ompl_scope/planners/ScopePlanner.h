@@ -32,9 +32,11 @@ namespace ompl_scope
                                                        const std::function<bool(std::size_t)> &seesViewpoint,
                                                        const std::function<bool()> &viewpointSeenFromVehicle, bool trim);
 
-    /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive. */
+    /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive;
+        with len (one entry per viewpoint), a leg is max(straight line, len[j]) long: a lower bound
+        of the path around walls. */
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
-                            double vMax, double aMax);
+                            double vMax, double aMax, const std::vector<double> *len = nullptr);
 
     /** \brief Second leg of a two-viewpoint sequence: for each viewpoint i, the time on to the nearest
         other one (straight line at vMax plus t_init for turning from the unit arrival direction
@@ -189,6 +191,11 @@ namespace ompl_scope
         void setLookahead(double v) { lookahead_ = v; }
         /** \brief See setLookahead(). */
         double getLookahead() const { return lookahead_; }
+        /** \brief Lookahead legs around walls: at least d_skel between the two candidate nodes less
+            each viewpoint's distance to its node (false: the straight line only). */
+        void setLookaheadGraph(bool v) { lookaheadGraph_ = v; }
+        /** \brief See setLookaheadGraph(). */
+        bool getLookaheadGraph() const { return lookaheadGraph_; }
         /** \brief Isolation priority (false: the "w/o PIR" ablation). */
         void setUsePir(bool v) { usePir_ = v; }
         /** \brief See setUsePir(). */
@@ -242,6 +249,7 @@ namespace ompl_scope
         bool usePir_{true}, useRsp_{true}, usePp_{true};
         bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{0.5};
+        bool lookaheadGraph_{false};
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};
         double ditherGain_{2.0};

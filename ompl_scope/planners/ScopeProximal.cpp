@@ -93,7 +93,7 @@ namespace ompl_scope
 
     namespace
     {
-        // Smallest f(d, |d|) over the other viewpoints j (d = vp[j] - vp[i], coincident ones
+        // Smallest f(j, d, |d|) over the other viewpoints j (d = vp[j] - vp[i], coincident ones
         // skipped), 0 when there is none: the next leg and its lower bound share it.
         template <typename F>
         double minOverOthers(const std::vector<Eigen::Vector3d> &vp, std::size_t i, F f)
@@ -105,7 +105,7 @@ namespace ompl_scope
                 const double len = d.norm();
                 if (j == i || len < 1e-9)
                     continue;
-                const double t = f(d, len);
+                const double t = f(j, d, len);
                 if (best < 0.0 || t < best)
                     best = t;
             }
@@ -114,10 +114,11 @@ namespace ompl_scope
     }  // namespace
 
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
-                            double vMax, double aMax)
+                            double vMax, double aMax, const std::vector<double> *len)
     {
-        return minOverOthers(vp, i, [&](const Eigen::Vector3d &d, double len) {
-            return len / vMax + scopeInitTime(arrive * vMax, d / len, vMax, aMax);
+        return minOverOthers(vp, i, [&](std::size_t j, const Eigen::Vector3d &d, double straight) {
+            const double L = len != nullptr ? std::max(straight, (*len)[j]) : straight;
+            return L / vMax + scopeInitTime(arrive * vMax, d / straight, vMax, aMax);
         });
     }
 
@@ -192,12 +193,13 @@ namespace ompl_scope
             const Eigen::Vector3d d = vps[i] - p;
             double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
             if (lookahead_ > 0.0)
-                b += lookahead_ * minOverOthers(vps, i, [](const Eigen::Vector3d &, double len) { return len; }) / lim.v_max;
+                b += lookahead_ * minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; }) / lim.v_max;
             if (nearGoal(cands[i]))
                 b *= 1.0 - switchMargin_;
             bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
         }
         std::stable_sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
+        const double aheadRange = 4.0 * startRange_;  // graph legs: search radius, and the leg when beyond it
         std::size_t best = pool.front();
         double bestCost = std::numeric_limits<double>::infinity();
         for (std::size_t i : pool)
@@ -221,7 +223,23 @@ namespace ompl_scope
                 const Eigen::Vector3d last = path.back() - path[path.size() - 2];
                 const Eigen::Vector3d arrive =
                     last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
-                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive, lim.v_max, lim.a_max);
+                std::vector<double> around;
+                if (lookaheadGraph_)
+                {
+                    // d_skel from this candidate's node, less both viewpoints' offsets from their nodes.
+                    const Eigen::Vector3d ni = graph_->nodes()[c.node].position;
+                    const GraphSearch from = graph_->search({{c.node, 0.0}}, aheadRange);
+                    around.assign(cands.size(), 0.0);
+                    for (std::size_t j = 0; j < cands.size(); ++j)
+                    {
+                        const double d = from.dist[cands[j].node];
+                        const Eigen::Vector3d nj = graph_->nodes()[cands[j].node].position;
+                        around[j] = d >= SkeletonGraph::kInf ? aheadRange
+                                                             : d - (vps[i] - ni).norm() - (vps[j] - nj).norm();
+                    }
+                }
+                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive, lim.v_max, lim.a_max,
+                                                        lookaheadGraph_ ? &around : nullptr);
             }
             // Stay on the current goal unless another is better by the margin (no oscillation).
             if (nearGoal(c))

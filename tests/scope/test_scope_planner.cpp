@@ -64,6 +64,22 @@ TEST(ScopeCost, NextLegIsTheCheapestOnwardViewpoint)
               0.0);
 }
 
+TEST(ScopeCost, NextLegAroundAWallIsAtLeastItsGraphLength)
+{
+    const double vmax = 2.0, amax = 3.0;
+    // From B at 2 (arrived along +x): C at 5 lies behind a wall, 9 m around by the graph; A at 0
+    // is 2 m back. Straight lines pick C (1.5 s); with the graph lengths, A (1 s + 4/3 s) wins
+    // over C (4.5 s).
+    const std::vector<Eigen::Vector3d> vp{{0, 0, 0}, {2, 0, 0}, {5, 0, 0}};
+    const Eigen::Vector3d east(1, 0, 0);
+    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax), 1.5, 1e-12);
+    const std::vector<double> around{1.0, 0.0, 9.0};  // shorter than straight to A: the line wins
+    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax, &around), 1.0 + 4.0 / 3.0, 1e-12);
+    // Graph lengths below the straight line change nothing.
+    const std::vector<double> shorter{0.5, 0.0, 1.0};
+    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax, &shorter), 1.5, 1e-12);
+}
+
 TEST(ScopeRoute, SpanSkipsSeenNodesAndTheDetourToTheCandidateNode)
 {
     // Five nodes 0..4; the vehicle sees nodes 0..2; the viewpoint is seen from node 3 (and 4).
