@@ -193,7 +193,10 @@ namespace ompl_scope
             const Eigen::Vector3d d = vps[i] - p;
             double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
             if (lookahead_ > 0.0)
-                b += lookahead_ * minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; }) / lim.v_max;
+            {
+                const double nearest = minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; });
+                b += lookahead_ * nearest / lim.v_max;
+            }
             if (nearGoal(cands[i]))
                 b *= 1.0 - switchMargin_;
             bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
