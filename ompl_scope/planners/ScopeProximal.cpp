@@ -2,6 +2,8 @@
 // secondary targets for the yaw.
 #include "ompl_scope/planners/ScopePlanner.h"
 
+#include "ompl_scope/planners/GoalHistory.h"
+
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -282,18 +284,11 @@ namespace ompl_scope
     bool scopeDithering(const std::vector<std::pair<Eigen::Vector3d, double>> &recent, const Eigen::Vector3d &next,
                         double coverage, int n, double radius, double gain)
     {
-        if (n <= 0 || (int)recent.size() < n || coverage - recent.front().second >= gain)
+        if (n <= 0 || (int)recent.size() < n)
             return false;
-        Eigen::Vector3d m = next;
-        for (const auto &g : recent)
-            m += g.first;
-        m /= (double)(recent.size() + 1);
-        if ((next - m).norm() > radius)
-            return false;
-        for (const auto &g : recent)
-            if ((g.first - m).norm() > radius)
-                return false;
-        return true;
+        std::vector<std::pair<Eigen::Vector3d, double>> goals = recent;
+        goals.emplace_back(next, coverage);
+        return goalsCircleOneSpot(goals, coverage, radius, gain);
     }
 
     PlanResult ScopePlanner::emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,

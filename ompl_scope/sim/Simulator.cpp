@@ -1,5 +1,6 @@
 #include "ompl_scope/sim/Simulator.h"
 
+#include "ompl_scope/planners/GoalHistory.h"
 #include "ompl_scope/sim/Flight.h"
 #include "ompl_scope/sim/TrajectoryStage.h"
 
@@ -100,16 +101,7 @@ namespace ompl_scope
         const std::size_t k = (std::size_t)std::max(2, options_.loiter_goals);
         if (goals.size() > k)
             goals.erase(goals.begin(), goals.end() - k);
-        if (goals.size() < k || map_->coverage() - goals.front().second >= options_.loiter_gain)
-            return false;
-        Eigen::Vector3d m = Eigen::Vector3d::Zero();
-        for (const auto &g : goals)
-            m += g.first;
-        m /= (double)goals.size();
-        for (const auto &g : goals)
-            if ((g.first - m).norm() > options_.loiter_radius)
-                return false;
-        return true;
+        return goals.size() >= k && goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
     }
 
     ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
