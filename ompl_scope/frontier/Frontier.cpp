@@ -65,12 +65,15 @@ namespace ompl_scope
         return false;
     }
 
-    int FrontierManager::markVisited(const Eigen::Vector3d &p, std::size_t minAge)
+    int FrontierManager::markVisited(const Eigen::Vector3d &p, double yaw, std::size_t minAge)
     {
         int n = 0;
         for (auto &c : clusters_)
         {
             if (c.viewpoints.empty() || c.born + minAge > updates_)
+                continue;
+            // A cluster the camera did not face from the pose reached was not sensed: not hopeless.
+            if (visibleCount(p, yaw, c.samples) == 0)
                 continue;
             for (const auto &v : c.viewpoints)
                 if ((v.position - p).squaredNorm() < 0.25)

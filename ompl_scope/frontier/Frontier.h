@@ -104,10 +104,11 @@ namespace ompl_scope
         int visibleCount(const Eigen::Vector3d &p, double yaw, const std::vector<Eigen::Vector3d> &samples) const;
         /** \brief Yaw facing the circular mean bearing of samples from p. */
         static double facingYaw(const Eigen::Vector3d &p, const std::vector<Eigen::Vector3d> &samples);
-        /** \brief The vehicle reached p and sensed there: clusters that have not changed for at
-            least minAge updates and own a viewpoint within 0.5 m of p could not be cleared from
-            it, so they become dormant (until their cells change). Returns how many. */
-        int markVisited(const Eigen::Vector3d &p, std::size_t minAge = 10);
+        /** \brief The vehicle reached p and sensed there facing yaw: clusters that have not changed
+            for at least minAge updates, own a viewpoint within 0.5 m of p and have a sample in view
+            from (p, yaw) could not be cleared from it, so they become dormant (until their cells
+            change). Returns how many. */
+        int markVisited(const Eigen::Vector3d &p, double yaw, std::size_t minAge = 10);
         /** \brief Updates applied since reset(). */
         std::size_t updates() const { return updates_; }
         /** \brief Settings. */

@@ -206,7 +206,7 @@ namespace ompl_scope
             if (haveGoal && !goalVisited && flight.remaining(t) <= 0.0 && (s.p - goal).norm() < 0.3)
             {
                 // Arrived and sensed from the goal: what it could not clear, it never will.
-                frontier_->markVisited(goal);
+                frontier_->markVisited(goal, s.yaw);
                 goalVisited = true;
             }
 

@@ -356,41 +356,70 @@ TEST(FrontierManager, MarkVisitedMakesOldClustersDormantOnly)
     ASSERT_NE(target, nullptr) << "no cluster with viewpoints";
     const int id = target->id;
     const Eigen::Vector3d p = target->viewpoints.front().position + Eigen::Vector3d(0.3, 0.2, 0.1);  // 0.37 m away
+    const double yaw = FrontierManager::facingYaw(p, target->samples);
+    ASSERT_GT(fm.visibleCount(p, yaw, target->samples), 0) << "the target is not in view from the test pose";
     // Fresh (born in the last updates): left alone.
-    EXPECT_EQ(fm.markVisited(p, 10), 0);
+    EXPECT_EQ(fm.markVisited(p, yaw, 10), 0);
     EXPECT_FALSE(fm.find(id)->viewpoints.empty());
     // Age everything by 10 empty updates; then a far point marks nothing, a near one marks it.
     for (int k = 0; k < 10; ++k)
         fm.update(MapUpdate());
-    EXPECT_EQ(fm.markVisited(Eigen::Vector3d(-5, -5, -5), 10), 0);
-    std::map<int, bool> near;
+    EXPECT_EQ(fm.markVisited(Eigen::Vector3d(-5, -5, -5), yaw, 10), 0);
+    // Retired: a viewpoint within 0.5 m and a sample in view.
+    std::map<int, bool> retire;
     for (const auto &c : fm.clusters())
     {
         bool n = false;
         for (const auto &v : c.viewpoints)
             n = n || (v.position - p).norm() < 0.5;
-        near[c.id] = n;
+        retire[c.id] = n && fm.visibleCount(p, yaw, c.samples) > 0;
     }
     int expected = 0;
-    for (const auto &kv : near)
+    for (const auto &kv : retire)
         expected += kv.second;
     EXPECT_GE(expected, 1);
-    EXPECT_EQ(fm.markVisited(p, 10), expected);
+    EXPECT_EQ(fm.markVisited(p, yaw, 10), expected);
     EXPECT_TRUE(fm.find(id)->viewpoints.empty());
     for (const auto &c : fm.clusters())
-        EXPECT_EQ(c.viewpoints.empty(), near[c.id] || c.viewpoints.empty());
+        EXPECT_EQ(c.viewpoints.empty(), retire[c.id] || c.viewpoints.empty());
     // Already dormant: not counted again.
-    EXPECT_EQ(fm.markVisited(p, 10), 0);
+    EXPECT_EQ(fm.markVisited(p, yaw, 10), 0);
     // A cluster younger than minAge is not marked even next to its viewpoint.
     for (const auto &c : fm.clusters())
         if (!c.viewpoints.empty())
         {
             const Eigen::Vector3d q = c.viewpoints.front().position;
             const int cid = c.id;
-            EXPECT_EQ(fm.markVisited(q, 100), 0);
+            EXPECT_EQ(fm.markVisited(q, c.viewpoints.front().yaw, 100), 0);
             EXPECT_FALSE(fm.find(cid)->viewpoints.empty());
             break;
         }
+}
+
+TEST(FrontierManager, MarkVisitedKeepsClustersTheCameraDidNotFace)
+{
+    SeenFromThreePoses w;
+    FrontierManager &fm = w.fm;
+    for (int k = 0; k < 10; ++k)
+        fm.update(MapUpdate());
+    const FrontierCluster *target = nullptr;
+    for (const auto &c : fm.clusters())
+        if (!c.viewpoints.empty())
+            target = &c;
+    ASSERT_NE(target, nullptr) << "no cluster with viewpoints";
+    const int id = target->id;
+    const Eigen::Vector3d p = target->viewpoints.front().position;
+    const double facing = FrontierManager::facingYaw(p, target->samples);
+    // Arrived at its viewpoint but facing away from it: no sample in view, so it stays a target.
+    const double away = facing + M_PI;
+    ASSERT_EQ(fm.visibleCount(p, away, target->samples), 0) << "the camera's field of view covers the back";
+    fm.markVisited(p, away, 10);
+    ASSERT_NE(fm.find(id), nullptr);
+    EXPECT_FALSE(fm.find(id)->viewpoints.empty());
+    // Facing it from the same spot: retired.
+    ASSERT_GT(fm.visibleCount(p, facing, target->samples), 0);
+    EXPECT_GE(fm.markVisited(p, facing, 10), 1);
+    EXPECT_TRUE(fm.find(id)->viewpoints.empty());
 }
 
 TEST(FrontierManager, ViewpointsFromBelowWhenNothingLevelWithTheFrontierIsKnown)
