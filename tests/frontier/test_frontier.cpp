@@ -232,6 +232,14 @@ namespace
             for (int k = 0; k < 3; ++k)
                 fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
         }
+        const FrontierCluster *lastWithViewpoints() const
+        {
+            const FrontierCluster *out = nullptr;
+            for (const auto &c : fm.clusters())
+                if (!c.viewpoints.empty())
+                    out = &c;
+            return out;
+        }
     };
 }  // namespace
 
@@ -349,10 +357,7 @@ TEST(FrontierManager, MarkVisitedMakesOldClustersDormantOnly)
 {
     SeenFromThreePoses w;
     FrontierManager &fm = w.fm;
-    const FrontierCluster *target = nullptr;
-    for (const auto &c : fm.clusters())
-        if (!c.viewpoints.empty())
-            target = &c;
+    const FrontierCluster *target = w.lastWithViewpoints();
     ASSERT_NE(target, nullptr) << "no cluster with viewpoints";
     const int id = target->id;
     const Eigen::Vector3d p = target->viewpoints.front().position + Eigen::Vector3d(0.3, 0.2, 0.1);  // 0.37 m away
@@ -402,10 +407,7 @@ TEST(FrontierManager, MarkVisitedKeepsClustersTheCameraDidNotFace)
     FrontierManager &fm = w.fm;
     for (int k = 0; k < 10; ++k)
         fm.update(MapUpdate());
-    const FrontierCluster *target = nullptr;
-    for (const auto &c : fm.clusters())
-        if (!c.viewpoints.empty())
-            target = &c;
+    const FrontierCluster *target = w.lastWithViewpoints();
     ASSERT_NE(target, nullptr) << "no cluster with viewpoints";
     const int id = target->id;
     const Eigen::Vector3d p = target->viewpoints.front().position;
