@@ -50,6 +50,8 @@ namespace ompl_scope
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
+        declareParam<int>("sequence_length", this, &ScopePlanner::setSequenceLength, &ScopePlanner::getSequenceLength,
+                          "0:1:7");
         declareParam<bool>("lookahead_graph", this, &ScopePlanner::setLookaheadGraph, &ScopePlanner::getLookaheadGraph,
                            "0,1");
         declareParam<bool>("use_pir", this, &ScopePlanner::setUsePir, &ScopePlanner::getUsePir, "0,1");

@@ -44,6 +44,11 @@ namespace ompl_scope
     std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
                                           double vMax, double aMax);
 
+    /** \brief Shortest time from pts[from] on through every other point (any order, an open path):
+        each leg at vMax along the straight line plus t_init for turning onto it, the first from the
+        unit direction arrive, the later ones from the leg before. 0 when pts has one point. */
+    double scopeOpenPathTime(const std::vector<Eigen::Vector3d> &pts, std::size_t from, const Eigen::Vector3d &arrive,
+                             double vMax, double aMax);
     /** \brief True when the goal next would make the last recent.size() + 1 goals (recent: position,
         coverage when set; at least n of them) lie within radius of their mean while coverage grew
         less than gain since the first of them: the proximal planner is circling one spot. */
@@ -191,6 +196,13 @@ namespace ompl_scope
         void setLookahead(double v) { lookahead_ = v; }
         /** \brief See setLookahead(). */
         double getLookahead() const { return lookahead_; }
+        /** \brief Viewpoint sequence: with n >= 2, the n candidates of least C_pos are ordered as an
+            open path and each is scored by its C_pos plus lookahead times the shortest path on
+            through the other n - 1 (scopeOpenPathTime); the nearest-other rule of setLookahead()
+            when below 2. */
+        void setSequenceLength(int n) { sequenceLength_ = n; }
+        /** \brief See setSequenceLength(). */
+        int getSequenceLength() const { return sequenceLength_; }
         /** \brief Lookahead legs around walls: at least d_skel between the two candidate nodes less
             each viewpoint's distance to its node (false: the straight line only). */
         void setLookaheadGraph(bool v) { lookaheadGraph_ = v; }
@@ -250,6 +262,7 @@ namespace ompl_scope
         bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{0.5};
         bool lookaheadGraph_{false};
+        int sequenceLength_{0};
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};
         double ditherGain_{2.0};

@@ -133,6 +133,39 @@ namespace ompl_scope
         return next;
     }
 
+    double scopeOpenPathTime(const std::vector<Eigen::Vector3d> &pts, std::size_t from, const Eigen::Vector3d &arrive,
+                             double vMax, double aMax)
+    {
+        // At most sequence_length (7) points: depth-first over the orders, cut at the best so far.
+        std::vector<bool> used(pts.size(), false);
+        used[from] = true;
+        double best = std::numeric_limits<double>::infinity();
+        std::function<void(std::size_t, const Eigen::Vector3d &, std::size_t, double)> extend =
+            [&](std::size_t at, const Eigen::Vector3d &dir, std::size_t left, double t) {
+                if (t >= best)
+                    return;
+                if (left == 0)
+                {
+                    best = t;
+                    return;
+                }
+                for (std::size_t j = 0; j < pts.size(); ++j)
+                {
+                    if (used[j])
+                        continue;
+                    const Eigen::Vector3d d = pts[j] - pts[at];
+                    const double len = d.norm();
+                    const Eigen::Vector3d u = len > 1e-9 ? Eigen::Vector3d(d / len) : dir;
+                    const double leg = len / vMax + (len > 1e-9 ? scopeInitTime(dir * vMax, u, vMax, aMax) : 0.0);
+                    used[j] = true;
+                    extend(j, u, left - 1, t + leg);
+                    used[j] = false;
+                }
+            };
+        extend(from, arrive, pts.size() - 1, 0.0);
+        return best;
+    }
+
     std::vector<Eigen::Vector3d> ScopePlanner::route(const PlanningContext &ctx, const GraphSearch &gs,
                                                      const Candidate &c)
     {
@@ -186,6 +219,8 @@ namespace ompl_scope
             for (std::size_t i = 0; i < cands.size(); ++i)
                 pool.push_back(i);
         auto nearGoal = [&](const Candidate &c) { return haveGoal_ && (c.vp->position - goal_).norm() < 1.0; };
+        // A sequence scores its n cheapest candidates by C_pos alone first: the bound is C_pos's.
+        const std::size_t seqN = sequenceLength_ >= 2 && lookahead_ > 0.0 ? (std::size_t)sequenceLength_ : 0;
         // The exact cost needs the route's segment tests, so candidates are costed in the order of a
         // lower bound (straight line, no turns, nearest neighbour as the next leg) and the search
         // stops when the bound exceeds the best cost: the same choice as costing all of them.
@@ -194,12 +229,12 @@ namespace ompl_scope
         {
             const Eigen::Vector3d d = vps[i] - p;
             double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
-            if (lookahead_ > 0.0)
+            if (lookahead_ > 0.0 && seqN == 0)
             {
                 const double nearest = minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; });
                 b += lookahead_ * nearest / lim.v_max;
             }
-            if (nearGoal(cands[i]))
+            if (nearGoal(cands[i]) && seqN == 0)
                 b *= 1.0 - switchMargin_;
             bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
         }
@@ -207,6 +242,8 @@ namespace ompl_scope
         const double aheadRange = 4.0 * startRange_;  // graph legs: search radius, and the leg when beyond it
         std::size_t best = pool.front();
         double bestCost = std::numeric_limits<double>::infinity();
+        std::vector<std::size_t> costed;         // sequence: candidates costed, cheapest first
+        std::vector<Eigen::Vector3d> arrive(cands.size(), Eigen::Vector3d::Zero());
         for (std::size_t i : pool)
         {
             if (bound[i] > bestCost)
@@ -222,12 +259,32 @@ namespace ompl_scope
                 path.push_back(q);
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
+            const Eigen::Vector3d last = path.back() - path[path.size() - 2];
+            arrive[i] = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
+            if (seqN > 0)
+            {
+                // Keep the n cheapest viewpoints (nodes sharing a cluster offer the same one: it
+                // counts once, by its cheaper route); the search stops once the n-th is below
+                // every bound left.
+                auto same = std::find_if(costed.begin(), costed.end(), [&](std::size_t j) { return cands[j].vp == c.vp; });
+                if (same != costed.end())
+                {
+                    if (cands[*same].cost <= c.cost)
+                        continue;
+                    costed.erase(same);
+                }
+                costed.insert(std::upper_bound(costed.begin(), costed.end(), i,
+                                               [&](std::size_t a, std::size_t b) { return cands[a].cost < cands[b].cost; }),
+                              i);
+                if (costed.size() > seqN)
+                    costed.pop_back();
+                if (costed.size() == seqN)
+                    bestCost = cands[costed.back()].cost;
+                continue;
+            }
             if (lookahead_ > 0.0)
             {
                 // A two-viewpoint sequence: do not fly past a viewpoint that must be come back to.
-                const Eigen::Vector3d last = path.back() - path[path.size() - 2];
-                const Eigen::Vector3d arrive =
-                    last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
                 std::vector<double> around;
                 if (lookaheadGraph_)
                 {
@@ -243,7 +300,7 @@ namespace ompl_scope
                                                              : d - (vps[i] - ni).norm() - (vps[j] - nj).norm();
                     }
                 }
-                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive, lim.v_max, lim.a_max,
+                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive[i], lim.v_max, lim.a_max,
                                                         lookaheadGraph_ ? &around : nullptr);
             }
             // Stay on the current goal unless another is better by the margin (no oscillation).
@@ -253,6 +310,27 @@ namespace ompl_scope
             {
                 bestCost = c.cost;
                 best = i;
+            }
+        }
+        if (seqN > 0)
+        {
+            // The paper's "viewpoint sequences in the vicinity": each of the n cheapest, followed by
+            // the best order of the others.
+            std::vector<Eigen::Vector3d> pts;
+            for (std::size_t i : costed)
+                pts.push_back(vps[i]);
+            bestCost = std::numeric_limits<double>::infinity();
+            for (std::size_t k = 0; k < costed.size(); ++k)
+            {
+                Candidate &c = cands[costed[k]];
+                c.cost += lookahead_ * scopeOpenPathTime(pts, k, arrive[costed[k]], lim.v_max, lim.a_max);
+                if (nearGoal(c))
+                    c.cost *= 1.0 - switchMargin_;
+                if (c.cost < bestCost || (c.cost == bestCost && costed[k] < best))
+                {
+                    bestCost = c.cost;
+                    best = costed[k];
+                }
             }
         }
         out = cands[best];

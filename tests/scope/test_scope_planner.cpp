@@ -80,6 +80,26 @@ TEST(ScopeCost, NextLegAroundAWallIsAtLeastItsGraphLength)
     EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax, &shorter), 1.5, 1e-12);
 }
 
+TEST(ScopeCost, OpenPathTakesTheCheapestOrderWithItsTurns)
+{
+    const double vmax = 2.0, amax = 2.0;  // a reversal costs 2 v / a = 2 s, a right angle v / 2a = 0.5 s
+    // From 0 on the x axis through 2, 4 and -3.
+    const std::vector<Eigen::Vector3d> pts{{0, 0, 0}, {2, 0, 0}, {4, 0, 0}, {-3, 0, 0}};
+    // Arrived along +x: 0 -> 2 -> 4 -> -3 (11 m, one reversal) = 7.5 s beats 0 -> -3 -> 2 -> 4
+    // (10 m, two reversals) = 9 s.
+    EXPECT_NEAR(scopeOpenPathTime(pts, 0, Eigen::Vector3d(1, 0, 0), vmax, amax), 7.5, 1e-12);
+    // Arrived along -x: 0 -> -3 -> 2 -> 4 with one reversal = 7 s.
+    EXPECT_NEAR(scopeOpenPathTime(pts, 0, Eigen::Vector3d(-1, 0, 0), vmax, amax), 7.0, 1e-12);
+    // From 4 arrived along +x: everything is behind; 4 -> 2 -> 0 -> -3 (7 m, one reversal) = 5.5 s.
+    EXPECT_NEAR(scopeOpenPathTime(pts, 2, Eigen::Vector3d(1, 0, 0), vmax, amax), 5.5, 1e-12);
+    // A right angle: (0,0) -> (0,2) arrived along +x = 1 s + 0.5 s.
+    const std::vector<Eigen::Vector3d> corner{{0, 0, 0}, {0, 2, 0}};
+    EXPECT_NEAR(scopeOpenPathTime(corner, 0, Eigen::Vector3d(1, 0, 0), vmax, amax), 1.5, 1e-12);
+    // One point, or a coincident one: nothing to fly.
+    EXPECT_EQ(scopeOpenPathTime({{1, 1, 1}}, 0, Eigen::Vector3d(1, 0, 0), vmax, amax), 0.0);
+    EXPECT_EQ(scopeOpenPathTime({{1, 1, 1}, {1, 1, 1}}, 1, Eigen::Vector3d(1, 0, 0), vmax, amax), 0.0);
+}
+
 TEST(ScopeRoute, SpanSkipsSeenNodesAndTheDetourToTheCandidateNode)
 {
     // Five nodes 0..4; the vehicle sees nodes 0..2; the viewpoint is seen from node 3 (and 4).

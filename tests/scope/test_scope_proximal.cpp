@@ -26,10 +26,11 @@ namespace
         return s;
     }
 
-    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5)
+    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0)
     {
         ScopePlanner p(w.si);
         p.setLookahead(lookahead);
+        p.setSequenceLength(sequence);
         return p.plan(w.context(s));
     }
 }  // namespace
@@ -75,6 +76,65 @@ TEST(ScopeProximal, ChoiceMinimisesPositionCostForTheVehiclesVelocity)
     EXPECT_LT(rest.goal.x(), x0);
     EXPECT_GT(fwd.goal.x(), x0);
     EXPECT_LT(bwd.goal.x(), x0);
+}
+
+TEST(ScopeProximal, SequenceChoiceMinimisesPositionCostPlusTheOpenPathOn)
+{
+    // The same corridor. At rest the proximal planner (lookahead 0) takes the viewpoint behind,
+    // flying +x the one ahead: those two calls give both candidates' routes. With a sequence over
+    // every candidate, the choice must minimise C_pos + lookahead x the open path on through the
+    // other (scopeOpenPathTime, arriving along the route's last leg) at each velocity.
+    World w(kCorridor, true);
+    w.pillar(9.0, 1.5, 0.6);
+    w.pillar(15.0, 1.5, 0.6);
+    w.commit();
+    const VehicleLimits &lim = w.problem.vehicle;
+    const double x0 = 13.5, la = 1.0;
+    const PlanResult behind = planOnce(w, at(x0, 0.0), 0.0);
+    const PlanResult ahead = planOnce(w, at(x0, lim.v_max), 0.0);
+    ASSERT_LT(behind.goal.x(), x0);
+    ASSERT_GT(ahead.goal.x(), x0);
+    const std::vector<Eigen::Vector3d> goals{behind.goal, ahead.goal};
+    auto score = [&](const PlanResult &r, std::size_t k, double vx) {
+        std::vector<Eigen::Vector3d> route{at(x0, 0.0).position};
+        route.insert(route.end(), r.path.begin(), r.path.end());
+        route.push_back(r.goal);
+        const Eigen::Vector3d arrive = (route.back() - route[route.size() - 2]).normalized();
+        return scopePositionCost(route, Eigen::Vector3d(vx, 0, 0), lim.v_max, lim.a_max, lim.v_max) +
+               la * scopeOpenPathTime(goals, k, arrive, lim.v_max, lim.a_max);
+    };
+    for (double vx : {0.0, lim.v_max, -lim.v_max})
+    {
+        const PlanResult r = planOnce(w, at(x0, vx), la, 7);
+        ASSERT_EQ(r.status, PlanResult::Status::Goal);
+        const bool tookBehind = (r.goal - behind.goal).norm() < 1e-9;
+        ASSERT_TRUE(tookBehind || (r.goal - ahead.goal).norm() < 1e-9) << "vx " << vx;
+        const double mine = score(tookBehind ? behind : ahead, tookBehind ? 0 : 1, vx);
+        const double other = score(tookBehind ? ahead : behind, tookBehind ? 1 : 0, vx);
+        EXPECT_LE(mine, other + 1e-9) << "vx " << vx;
+    }
+}
+
+TEST(ScopeProximal, SequenceTakesTheNearerEndOfTheLineFirst)
+{
+    // Pillars at x = 8.5, 10.5 and 15, the vehicle at rest at x = 11.8 between their viewpoints
+    // (x = 10.2 behind, 13.0 and 17.5 ahead). The nearest (C_pos, and the nearest-other lookahead)
+    // is 13.0 ahead; but from there the flight passes the vehicle again on the way to 10.2. Over
+    // the sequence, the viewpoint behind comes first, then the two ahead, with one reversal.
+    World w(kCorridor, true);
+    w.pillar(8.5, 1.5, 0.6);
+    w.pillar(10.5, 1.5, 0.6);
+    w.pillar(15.0, 1.5, 0.6);
+    w.commit();
+    ASSERT_EQ(w.frontier.clusters().size(), 3u);
+    const double x0 = 11.8;
+    const PlanResult nearest = planOnce(w, at(x0, 0.0), 0.5, 0);
+    const PlanResult sequence = planOnce(w, at(x0, 0.0), 0.5, 4);
+    ASSERT_EQ(nearest.status, PlanResult::Status::Goal);
+    ASSERT_EQ(sequence.status, PlanResult::Status::Goal);
+    EXPECT_GT(nearest.goal.x(), x0);
+    EXPECT_LT(sequence.goal.x(), x0);
+    EXPECT_FALSE(w.blacklist.contains(sequence.goal));
 }
 
 TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
