@@ -48,6 +48,8 @@ namespace ompl_scope
         declareParam<double>("dither_gain", this, &ScopePlanner::setDitherGain, &ScopePlanner::getDitherGain,
                              "0.0:0.5:50.0");
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
+        declareParam<bool>("last_leg_search", this, &ScopePlanner::setLastLegSearch, &ScopePlanner::getLastLegSearch,
+                           "0,1");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
         declareParam<int>("sequence_length", this, &ScopePlanner::setSequenceLength, &ScopePlanner::getSequenceLength,

@@ -190,6 +190,12 @@ namespace ompl_scope
         void setTrimRoute(bool v) { trimRoute_ = v; }
         /** \brief See setTrimRoute(). */
         bool getTrimRoute() const { return trimRoute_; }
+        /** \brief With trim_route: when the route keeps the candidate node, test its last leg (node to
+            viewpoint) and, when it is blocked, cost and fly the bounded A* path around instead of the
+            straight line (false: the straight line, unchecked). */
+        void setLastLegSearch(bool v) { lastLegSearch_ = v; }
+        /** \brief See setLastLegSearch(). */
+        bool getLastLegSearch() const { return lastLegSearch_; }
         /** \brief Weight of the second leg in the proximal cost: C_pos of the candidate plus this
             times the time from its viewpoint on to the nearest other candidate's (0: the paper's
             one-step rule). */
@@ -263,6 +269,7 @@ namespace ompl_scope
         double lookahead_{0.5};
         bool lookaheadGraph_{false};
         int sequenceLength_{0};
+        bool lastLegSearch_{false};
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};
         double ditherGain_{2.0};

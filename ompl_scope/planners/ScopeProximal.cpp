@@ -2,6 +2,7 @@
 // secondary targets for the yaw.
 #include "ompl_scope/planners/ScopePlanner.h"
 
+#include "ompl_scope/planners/FrontierCost.h"
 #include "ompl_scope/planners/GoalHistory.h"
 
 #include <algorithm>
@@ -184,6 +185,16 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> out;
         for (std::size_t i = span.first; i < span.second; ++i)
             out.push_back(pos(i));
+        // The candidate node sees its frontier, not necessarily its viewpoint: a blocked last leg
+        // would cost too little (the trajectory stage would fly around it anyway).
+        if (trimRoute_ && lastLegSearch_ && span.second == ids.size() && span.second > span.first &&
+            !ctx.checker.segmentFreeInGrid(out.back(), c.vp->position))
+        {
+            FrontierCost around(ctx.checker, ctx.problem.vehicle);  // bounded A*, as the frontier planners'
+            Waypoints w;
+            if (around.pathLength(out.back(), c.vp->position, &w))
+                out.insert(out.end(), w.begin() + 1, w.end() - 1);
+        }
         return out;
     }
 

@@ -48,6 +48,7 @@ namespace
         {"min_goal_distance", "viewpoints closer than this to the vehicle are skipped (m)"},
         {"lookahead_graph", "lookahead legs at least d_skel between the candidate nodes less the viewpoints' offsets (0: straight lines)"},
         {"sequence_length", "viewpoint sequence: score the n cheapest candidates by C_pos plus lookahead x the open path on through the others (below 2: the nearest other only)"},
+        {"last_leg_search", "with trim_route: a blocked last leg (candidate node to viewpoint) is costed and flown along the bounded A* path (0: the straight line)"},
         {"use_pir", "isolation priority (0: the \"w/o PIR\" ablation)"},
         {"use_rsp", "region-sequence planner (0: greedy, \"w/o RSP\")"},
         {"use_pp", "proximal planner (0: region-sequence planner every iteration, \"w/o PP\")"},

@@ -26,11 +26,13 @@ namespace
         return s;
     }
 
-    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0)
+    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0,
+                        bool lastLegSearch = false)
     {
         ScopePlanner p(w.si);
         p.setLookahead(lookahead);
         p.setSequenceLength(sequence);
+        p.setLastLegSearch(lastLegSearch);
         return p.plan(w.context(s));
     }
 }  // namespace
@@ -135,6 +137,36 @@ TEST(ScopeProximal, SequenceTakesTheNearerEndOfTheLineFirst)
     EXPECT_GT(nearest.goal.x(), x0);
     EXPECT_LT(sequence.goal.x(), x0);
     EXPECT_FALSE(w.blacklist.contains(sequence.goal));
+}
+
+TEST(ScopeProximal, LastLegSearchRoutesAroundWhatTheCandidateNodeDoesNotSeePast)
+{
+    // The corridor of the first test: at some velocity the straight last leg of the chosen route
+    // (candidate node -> viewpoint) crosses a pillar. With last_leg_search the route goes around:
+    // every leg of it, up to the viewpoint, is free on the known map.
+    World w(kCorridor, true);
+    w.pillar(9.0, 1.5, 0.6);
+    w.pillar(15.0, 1.5, 0.6);
+    w.commit();
+    const VehicleLimits &lim = w.problem.vehicle;
+    int blockedBefore = 0;
+    for (double vx : {0.0, lim.v_max, -lim.v_max})
+    {
+        const PlanResult straight = planOnce(w, at(13.5, vx), 0.0);
+        ASSERT_EQ(straight.status, PlanResult::Status::Goal);
+        // An empty route: the vehicle sees the viewpoint.
+        const Eigen::Vector3d from = straight.path.empty() ? at(13.5, vx).position : straight.path.back();
+        blockedBefore += !w.checker->segmentFreeInGrid(from, straight.goal);
+        const PlanResult r = planOnce(w, at(13.5, vx), 0.0, 0, true);
+        ASSERT_EQ(r.status, PlanResult::Status::Goal);
+        std::vector<Eigen::Vector3d> legs = r.path;
+        if (legs.empty())
+            legs.push_back(at(13.5, vx).position);
+        legs.push_back(r.goal);
+        for (std::size_t i = 1; i < legs.size(); ++i)
+            EXPECT_TRUE(w.checker->segmentFreeInGrid(legs[i - 1], legs[i])) << "vx " << vx << " leg " << i;
+    }
+    EXPECT_GE(blockedBefore, 1) << "no blocked last leg: the test shows nothing";
 }
 
 TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
