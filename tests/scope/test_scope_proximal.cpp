@@ -26,6 +26,14 @@ namespace
         return s;
     }
 
+    // Unknown pillars 4.5 m behind and 1.5 m ahead of the vehicle at x = 13.5.
+    void twoPillars(World &w)
+    {
+        w.pillar(9.0, 1.5, 0.6);
+        w.pillar(15.0, 1.5, 0.6);
+        w.commit();
+    }
+
     PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0,
                         bool lastLegSearch = false)
     {
@@ -45,9 +53,7 @@ TEST(ScopeProximal, ChoiceMinimisesPositionCostForTheVehiclesVelocity)
     // hint. Pillars 4.5 m behind and 1.5 m ahead of the vehicle (x = 13.5); flying +x at v_max the
     // choice flips from the nearer viewpoint behind to one ahead (turning back costs 2 v / a).
     World w(kCorridor, true);
-    w.pillar(9.0, 1.5, 0.6);
-    w.pillar(15.0, 1.5, 0.6);
-    w.commit();
+    twoPillars(w);
     ASSERT_EQ(w.frontier.clusters().size(), 2u);
     const VehicleLimits &lim = w.problem.vehicle;
     const double x0 = 13.5;
@@ -87,9 +93,7 @@ TEST(ScopeProximal, SequenceChoiceMinimisesPositionCostPlusTheOpenPathOn)
     // every candidate, the choice must minimise C_pos + lookahead x the open path on through the
     // other (scopeOpenPathTime, arriving along the route's last leg) at each velocity.
     World w(kCorridor, true);
-    w.pillar(9.0, 1.5, 0.6);
-    w.pillar(15.0, 1.5, 0.6);
-    w.commit();
+    twoPillars(w);
     const VehicleLimits &lim = w.problem.vehicle;
     const double x0 = 13.5, la = 1.0;
     const PlanResult behind = planOnce(w, at(x0, 0.0), 0.0);
@@ -145,9 +149,7 @@ TEST(ScopeProximal, LastLegSearchRoutesAroundWhatTheCandidateNodeDoesNotSeePast)
     // (candidate node -> viewpoint) crosses a pillar. With last_leg_search the route goes around:
     // every leg of it, up to the viewpoint, is free on the known map.
     World w(kCorridor, true);
-    w.pillar(9.0, 1.5, 0.6);
-    w.pillar(15.0, 1.5, 0.6);
-    w.commit();
+    twoPillars(w);
     const VehicleLimits &lim = w.problem.vehicle;
     int blockedBefore = 0;
     for (double vx : {0.0, lim.v_max, -lim.v_max})
@@ -174,9 +176,7 @@ TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
     // The same map and vehicle at rest, the viewpoint chosen behind blacklisted: the planner
     // must target another one.
     World w(kCorridor, true);
-    w.pillar(9.0, 1.5, 0.6);
-    w.pillar(15.0, 1.5, 0.6);
-    w.commit();
+    twoPillars(w);
     const PlanResult first = planOnce(w, at(13.5, 0.0));
     ASSERT_EQ(first.status, PlanResult::Status::Goal);
     w.blacklist.add(first.goal, 1.0);
