@@ -31,9 +31,7 @@ namespace ompl_scope
             // FAEP's yawingBeforeFlight: a full turn on the spot before the first tour.
             if (spin_ > 0 && ctx.remaining_s >= getReplanBeforeEnd())
             {
-                PlanResult keep;
-                keep.status = PlanResult::Status::Keep;
-                return keep;
+                return PlanResult::keep();
             }
             ++spin_;
             PlanResult r = PlanResult::makeGoal(s.position, wrapAngle(s.yaw + 2.0 * M_PI / 3.0));

@@ -131,7 +131,7 @@ namespace ompl_scope
         if (keepCurrent(ctx))
         {
             ScopedStage st(ctx.timer, "keep");
-            return PlanResult{PlanResult::Status::Keep};
+            return PlanResult::keep();
         }
         const auto t0 = std::chrono::steady_clock::now();
         const int previous = target_;

@@ -58,9 +58,7 @@ namespace ompl_scope
         }
         if (!due)
         {
-            PlanResult keep;
-            keep.status = PlanResult::Status::Keep;
-            return keep;
+            return PlanResult::keep();
         }
         return replan(ctx);
     }

@@ -23,13 +23,13 @@ namespace ompl_scope
         if (target_ >= 0 && ctx.remaining_s > getReplanBeforeEnd())
         {
             if (ctx.frontier.find(target_) != nullptr)
-                return PlanResult{PlanResult::Status::Keep};
+                return PlanResult::keep();
             // Clusters are re-made whenever their cells change: keep going while some cluster
             // still offers a viewpoint at the goal, instead of flip-flopping between equals.
             if (const FrontierCluster *c = ctx.frontier.clusterWithViewpointNear(goal_, 0.5))
             {
                 target_ = c->id;
-                return PlanResult{PlanResult::Status::Keep};
+                return PlanResult::keep();
             }
         }
         target_ = -1;

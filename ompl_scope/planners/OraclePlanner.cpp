@@ -14,12 +14,6 @@ namespace ompl_scope
     {
         constexpr double kPi = 3.14159265358979323846;
         double yawDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
-        PlanResult keep()
-        {
-            PlanResult r;
-            r.status = PlanResult::Status::Keep;
-            return r;
-        }
     }  // namespace
 
     OraclePlanner::OraclePlanner(const ompl::base::SpaceInformationPtr &si) : ExplorationPlanner(si, "oracle")
@@ -349,7 +343,7 @@ namespace ompl_scope
             if (n0 < 0 || v.pred[n0] == -2)
             {
                 if (ctx.remaining_s > 0.0)
-                    return keep();
+                    return PlanResult::keep();
                 ++next_;  // unreachable from here: leave it
                 continue;
             }
@@ -390,7 +384,7 @@ namespace ompl_scope
             const Eigen::Vector3d dir = path[std::min(prefix.size(), path.size() - 1)] - prefix.back();
             const double yaw = dir.head<2>().norm() > 1e-6 ? std::atan2(dir.y(), dir.x()) : v.yaw;
             if ((prefix.back() - pos).norm() < 0.3 && ctx.remaining_s > 0.0)
-                return keep();
+                return PlanResult::keep();
             PlanResult r = PlanResult::makeGoal(prefix.back(), yaw, (int)next_);
             r.path = prefix;
             return r;

@@ -134,5 +134,13 @@ namespace ompl_scope
             r.target = target;
             return r;
         }
+        /** \brief Keep flying the current trajectory (target: the label it flies for). */
+        static PlanResult keep(int target = -1)
+        {
+            PlanResult r;
+            r.status = Status::Keep;
+            r.target = target;
+            return r;
+        }
     };
 }  // namespace ompl_scope

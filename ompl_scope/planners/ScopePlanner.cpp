@@ -198,7 +198,7 @@ namespace ompl_scope
             if (cur != nullptr)
             {
                 goalCluster_ = cur->id;
-                return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, goalCluster_};
+                return PlanResult::keep(goalCluster_);
             }
         }
         if (activated.empty())

@@ -386,13 +386,13 @@ namespace ompl_scope
         const double yaw = refineYaw(ctx, c, activated);
         double dyaw = std::abs(std::remainder(yaw - goalYaw_, 2.0 * M_PI));
         if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
-            return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, c.node};
+            return PlanResult::keep(c.node);
         const bool moved = !haveGoal_ || (c.vp->position - goal_).norm() > 0.3;
         // Re-made clusters can offer a slightly different best viewpoint every iteration; circling
         // them gains nothing (and looks like a livelock): fly on to the current goal first.
         if (moved && haveGoal_ && ctx.remaining_s > 0.0 && !ctx.blacklist.contains(goal_) &&
             scopeDithering(recentGoals_, c.vp->position, ctx.map.coverage(), ditherGoals_, ditherRadius_, ditherGain_))
-            return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, goalCluster_};
+            return PlanResult::keep(goalCluster_);
         if (moved && ditherGoals_ > 0)
         {
             recentGoals_.emplace_back(c.vp->position, ctx.map.coverage());

@@ -122,7 +122,7 @@ namespace ompl_scope
         if (best == nullptr)
             return PlanResult{};
         if (haveGoal_ && ctx.remaining_s > 0.0 && (best->position - goal_).norm() < 0.3)
-            return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, -1};
+            return PlanResult::keep();
         haveGoal_ = true;
         goalCluster_ = bestCluster;
         goal_ = best->position;

@@ -78,7 +78,7 @@ namespace
         PlanResult plan(const PlanningContext & /*ctx*/) override
         {
             if (keep_ && calls_ > 0)
-                return PlanResult{PlanResult::Status::Keep, {}, 0.0, {}, -1};
+                return PlanResult::keep();
             return PlanResult::makeGoal(goals_[(std::size_t)calls_++ % goals_.size()], 0.0);
         }
         void resetExploration() override { calls_ = 0; }
