@@ -63,6 +63,11 @@ namespace ompl_scope
             }
         }  // namespace
 
+        unsigned threadsPerRun(unsigned cores, int jobs)
+        {
+            return std::max(1u, cores / (unsigned)std::max(1, jobs));
+        }
+
         BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone,
                              int jobs, const std::string &maps, double runTimeout,
                              const std::function<void(const Job &)> &onFinished)
@@ -112,9 +117,8 @@ namespace ompl_scope
                 {
                     std::error_code ec;
                     std::filesystem::remove(recordPath(todo[next].dir), ec);
-                    // The cores are shared out: jobs runs at a time get cores / jobs threads each.
                     Job job = todo[next];
-                    job.threads = std::max(1u, std::thread::hardware_concurrency() / (unsigned)std::max(1, jobs));
+                    job.threads = threadsPerRun(std::thread::hardware_concurrency(), jobs);
                     const pid_t pid = launch(self, job, maps, runTimeout);
                     running[pid] = {next, std::chrono::steady_clock::now()};
                     ++next;

@@ -22,6 +22,11 @@ namespace ompl_scope
             bool interrupted{false};
         };
 
+        /** \brief Perception threads per child when jobs run at once on cores: the cores shared
+            out, at least one (cores may be 0, "unknown", as std::thread::hardware_concurrency()
+            is allowed to say). */
+        unsigned threadsPerRun(unsigned cores, int jobs);
+
         /** \brief Runs each job as "self --run-one ..." (stdout and stderr into <dir>/child.log), at
             most jobs at a time. A child that exits without a record counts as failed and does not
             stop the others. onFinished(job) runs in this process after each finished run (the log

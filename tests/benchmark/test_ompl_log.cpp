@@ -1,6 +1,7 @@
 /* The harness's OMPL log model: it must reproduce what Benchmark writes, byte for byte, and its
    study bookkeeping (shards, planner labels) must partition the runs exactly. */
 #include "harness/OmplLog.h"
+#include "harness/Runner.h"
 #include "harness/Study.h"
 
 #include <gtest/gtest.h>
@@ -131,4 +132,14 @@ TEST(Study, PlannerLabels)
     EXPECT_EQ(i, 2);
     EXPECT_EQ(n, 3);
     EXPECT_THROW(parseShard("4/3", i, n), std::runtime_error);
+}
+
+TEST(Runner, ThreadsPerRunShareTheCores)
+{
+    EXPECT_EQ(threadsPerRun(2, 2), 1u);  // this machine, --jobs 2: one core per run
+    EXPECT_EQ(threadsPerRun(2, 1), 2u);
+    EXPECT_EQ(threadsPerRun(8, 3), 2u);  // rounded down: never more threads than cores
+    EXPECT_EQ(threadsPerRun(2, 4), 1u);  // more runs than cores: still one each
+    EXPECT_EQ(threadsPerRun(0, 2), 1u);  // core count unknown
+    EXPECT_EQ(threadsPerRun(4, 0), 4u);  // jobs below 1 count as 1
 }
