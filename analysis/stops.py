@@ -6,6 +6,12 @@ Usage: stops.py RUN_DIR [RUN_DIR ...]   (run folders of ompl_scope_explore or th
 A stop is a fall of the horizontal speed from above FAST to below SLOW. It is an arrival when the
 vehicle is within 0.5 m of the goal active at that moment (goals.csv), a reversal when the motion
 after the stop points back (cosine of the headings before and after < -0.3), else a turn.
+
+Detours (goals.csv with path_m, since session 8): each new goal (more than 0.3 m from the one
+before) whose built path is more than DETOUR m longer than the straight line from the vehicle;
+"excess" sums those extra metres, "blocked" counts new goals whose path hint was blocked on the
+map (hint = -1: the trajectory stage's A* found another way). A detour means the planner chose the goal for a cost that did not see the
+way around.
 """
 import bisect
 import csv
@@ -13,6 +19,7 @@ import math
 import sys
 
 FAST, SLOW = 1.5, 0.5
+DETOUR = 3.0
 
 
 def read_csv(path, fields):
@@ -56,6 +63,7 @@ def profile(run):
             cos = (before[0] * after[0] + before[1] * after[1]) / (math.hypot(*before) * math.hypot(*after) + 1e-9)
             kinds["arrival" if arrived else "reversal" if cos < -0.3 else "turn"] += 1
             fast_at = None
+    detours = detour_stats(traj, goals, run)
     return {
         "time": traj[-1]["t"],
         "below_slow": dt * sum(v < SLOW for v in speed),
@@ -63,7 +71,34 @@ def profile(run):
         "above_fast": dt * sum(v >= FAST for v in speed),
         "goals": len(goals),
         **kinds,
+        **detours,
     }
+
+
+def detour_stats(traj, goals, run):
+    if goals and ("path_m" not in goals[0] or "hint" not in goals[0]):
+        return {"detours": None, "excess": None, "blocked": None}
+    tt = [r["t"] for r in traj]
+    out = {"detours": 0, "excess": 0.0, "blocked": 0}
+    last = None
+    for i, g in enumerate(goals):
+        try:
+            built, length, hint = int(g["built"]), float(g["path_m"]), int(g["hint"])
+        except (TypeError, ValueError):
+            raise SystemExit(f"{run}/goals.csv: row {i + 2}: built, path_m or hint not a number")
+        p = (g["x"], g["y"], g["z"])
+        if last is not None and math.dist(p, last) <= 0.3:
+            continue
+        last = p
+        if not built:
+            continue
+        k = max(0, min(len(traj) - 1, bisect.bisect_left(tt, g["t"])))
+        straight = math.dist(p, (traj[k]["x"], traj[k]["y"], traj[k]["z"]))
+        out["blocked"] += hint == -1
+        if length - straight > DETOUR:
+            out["detours"] += 1
+            out["excess"] += length - straight
+    return out
 
 
 def main(argv):
@@ -71,12 +106,13 @@ def main(argv):
         raise SystemExit(__doc__)
     profiles = [(run, profile(run.rstrip("/"))) for run in argv[1:]]  # every input read before any output
     print(f"| run | time (s) | < {SLOW} m/s (s) | {SLOW}-{FAST} m/s (s) | >= {FAST} m/s (s) | goals | stops | "
-          "arrivals | reversals | turns |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for run, p in profiles:
         stops = p["arrival"] + p["reversal"] + p["turn"]
         print(f"| {run} | {p['time']:.1f} | {p['below_slow']:.1f} | {p['between']:.1f} | {p['above_fast']:.1f} | "
-              f"{p['goals']} | {stops} | {p['arrival']} | {p['reversal']} | {p['turn']} |")
+              f"{p['goals']} | {stops} | {p['arrival']} | {p['reversal']} | {p['turn']} | "
+              + ("- | - | - |" if p["detours"] is None else f"{p['detours']} | {p['excess']:.0f} | {p['blocked']} |"))
 
 
 if __name__ == "__main__":

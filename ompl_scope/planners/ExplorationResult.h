@@ -32,6 +32,11 @@ namespace ompl_scope
         double yaw;
         /** \brief True when the trajectory stage built a trajectory to it. */
         bool built;
+        /** \brief Length of the built path from the vehicle (m; 0 when not built). */
+        double path_m{0.0};
+        /** \brief 1: the built path follows the planner's path hint; 0: the planner gave none (the
+            stage's A* found the path); -1: the hint was blocked on the map (A* found the path). */
+        int hint{0};
     };
 
     /** \brief Summary statistics of a series. */

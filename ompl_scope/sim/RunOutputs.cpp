@@ -142,10 +142,10 @@ namespace ompl_scope
                 os << c.first << ',' << c.second << '\n';
         });
         writeFileAtomically(dir + "/goals.csv", [&](std::ostream &os) {
-            os << "t,x,y,z,yaw,built\n" << std::fixed << std::setprecision(4);
+            os << "t,x,y,z,yaw,built,path_m,hint\n" << std::fixed << std::setprecision(4);
             for (const auto &g : r.goals)
                 os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw << ',' << (g.built ? 1 : 0)
-                   << '\n';
+                   << ',' << g.path_m << ',' << g.hint << '\n';
         });
         sim.mirror().writeBinary(dir + "/map.bt");
         writeFileAtomically(dir + "/map_topdown.pgm", [&](std::ostream &os) { writeTopDown(os, sim.map()); });

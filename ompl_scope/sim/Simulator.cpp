@@ -267,7 +267,13 @@ namespace ompl_scope
                 {
                     ScopedStage st(timer, "trajectory");
                     built = stage.build(start, pr);
-                    res.goals.push_back(GoalRecord{start.time, pr.goal, pr.yaw, built.has_value()});
+                    GoalRecord g{start.time, pr.goal, pr.yaw, built.has_value()};
+                    if (built)
+                    {
+                        g.path_m = pathLength(built->waypoints);
+                        g.hint = built->fromHint;
+                    }
+                    res.goals.push_back(g);
                 }
                 const double wallMs = msSince(tPlan);
                 res.planning_ms.push_back(wallMs);

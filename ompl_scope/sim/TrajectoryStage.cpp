@@ -40,6 +40,7 @@ namespace ompl_scope
             if (!pathValid(hint, segment_))
                 hint.clear();
         }
+        const int fromHint = !hint.empty() ? 1 : goal.path.empty() ? 0 : -1;
         if (hint.empty())
         {
             // No valid hint: search from a cell centre (node tests are O(1)), escaping an invalid start.
@@ -56,7 +57,7 @@ namespace ompl_scope
         TrajectoryResult r = planner_.plan(req);
         if (r.status != PlanStatus::ok)
             return std::nullopt;
-        return StageResult{std::move(r.waypoints), std::move(r.trajectory)};
+        return StageResult{std::move(r.waypoints), std::move(r.trajectory), fromHint};
     }
 
     std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built, double goalYaw)

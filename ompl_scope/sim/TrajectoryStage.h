@@ -16,6 +16,8 @@ namespace ompl_scope
         Waypoints waypoints;
         /** \brief Time-parameterised trajectory. */
         Trajectory trajectory;
+        /** \brief 1: the planner's path hint was used; 0: none was given; -1: it was blocked (both: A* here). */
+        int fromHint{0};
     };
 
     /** \brief Start state -> goal pose through the trajectory stage's TrajectoryPlanner (hint

@@ -93,14 +93,21 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     std::istringstream goals(slurp(out / "goals.csv"));
     std::string row;
     ASSERT_TRUE(std::getline(goals, row));
-    EXPECT_EQ(row, "t,x,y,z,yaw,built");
+    EXPECT_EQ(row, "t,x,y,z,yaw,built,path_m,hint");
     int rows = 0, unbuilt = 0;
     double lastT = -1.0;
     while (std::getline(goals, row))
     {
-        double t = 0, x, y, z, yaw;
-        int built = 0;
-        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d", &t, &x, &y, &z, &yaw, &built), 6) << row;
+        double t = 0, x, y, z, yaw, pathM = -1.0;
+        int built = 0, hint = -1;
+        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d", &t, &x, &y, &z, &yaw, &built, &pathM, &hint), 8)
+            << row;
+        // A built path is at least as long as the straight line to the goal; an unbuilt one has none.
+        if (built)
+            EXPECT_GT(pathM, 0.0) << row;
+        else
+            EXPECT_EQ(pathM, 0.0) << row;
+        EXPECT_TRUE(hint >= -1 && hint <= 1) << row;
         EXPECT_GE(t, lastT);
         EXPECT_LE(t, jsonNumber(s, "exploration_time_s") + 1.0);
         lastT = t;
