@@ -127,6 +127,25 @@ TEST_F(BenchmarkE2E, LogImportsWithoutWarningAndViewsQuery)
     EXPECT_NE(table.find("| nearest_frontier |"), std::string::npos);
 }
 
+TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
+{
+    const std::string analysis = std::string(OMPL_SCOPE_SOURCE_DIR) + "/analysis/";
+    const std::string db = root() + "/full/results.db";
+    // A planner paired with itself: every difference is exactly zero over its 3 seeds.
+    std::string out;
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nearest_frontier"}, &out), 0);
+    EXPECT_NE(out.find("| bench_tiny | " + db + ":nearest_frontier | 3 |"), std::string::npos) << out;
+    EXPECT_NE(out.find("+0.0 ± 0.0 (3) |"), std::string::npos) << out;
+    // A label that is not in the database: an error naming it, non-zero exit.
+    EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nope"}, out), 0);
+    EXPECT_NE(out.find("no runs of planner 'nope'"), std::string::npos) << out;
+    // stops.py on a run folder: one row, with the detour columns of the goals.csv it wrote.
+    const std::string runDir = root() + "/full/runs/bench_tiny/nearest_frontier/0";
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "stops.py", runDir}, &out), 0);
+    EXPECT_NE(out.find("| " + runDir + " |"), std::string::npos) << out;
+    EXPECT_EQ(out.find("| - | - | - |"), std::string::npos) << out;
+}
+
 TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)
 {
     std::vector<std::string> dirs;
