@@ -1,10 +1,11 @@
 #!/usr/bin/python3
 """Paired comparison of planners (or variants) over the seeds they share.
 
-Usage: paired.py DB:PLANNER DB:PLANNER [DB:PLANNER ...] [--metric exploration_time]
+Usage: paired.py DB[,DB...]:PLANNER DB[,DB...]:PLANNER [...] [--metric exploration_time]
 
-Each argument names a results.db of ompl_scope_benchmark and a planner label in it (the same
-database may appear several times). The first is the reference. Per scene: each one's mean and
+Each argument names results.db files of ompl_scope_benchmark (several: studies of other seeds,
+e.g. one with --seed 11) and a planner label in them (the same database may appear in several
+arguments). The first is the reference. Per scene: each one's mean and
 standard deviation of the metric over its runs, then for each other one the mean difference to
 the reference over the seeds both ran (run_seed) and its standard error. Deterministic runs of the
 same seed differ only by the planner, so the pairing removes the scene-and-seed part of the
@@ -17,21 +18,27 @@ import common
 
 
 def load(spec, metric):
-    db, sep, planner = spec.rpartition(":")
-    if not sep or not db or not planner:
-        raise SystemExit(f"{spec}: expected DB:PLANNER")
-    con = common.connect(db)
-    if metric not in common.columns(con, "runs"):
-        raise SystemExit(f"{db}: runs have no column '{metric}'")
+    dbs, sep, planner = spec.rpartition(":")
+    if not sep or not dbs or not planner:
+        raise SystemExit(f"{spec}: expected DB[,DB...]:PLANNER")
     out = {}
-    for r in common.runs(con):
-        if r["planner"] != planner:
-            continue
-        if r["run_seed"] is None or r[metric] is None:
-            raise SystemExit(f"{db}: run {r['runid']} of {planner}: run_seed or {metric} missing")
-        out[(r["scene"], int(r["run_seed"]))] = float(r[metric])
-    if not out:
-        raise SystemExit(f"{db}: no runs of planner '{planner}'")
+    for db in dbs.split(","):
+        con = common.connect(db)
+        if metric not in common.columns(con, "runs"):
+            raise SystemExit(f"{db}: runs have no column '{metric}'")
+        n = 0
+        for r in common.runs(con):
+            if r["planner"] != planner:
+                continue
+            if r["run_seed"] is None or r[metric] is None:
+                raise SystemExit(f"{db}: run {r['runid']} of {planner}: run_seed or {metric} missing")
+            key = (r["scene"], int(r["run_seed"]))
+            if key in out:
+                raise SystemExit(f"{db}: {planner} on {key[0]} seed {key[1]} is in another database of {spec} too")
+            out[key] = float(r[metric])
+            n += 1
+        if n == 0:
+            raise SystemExit(f"{db}: no runs of planner '{planner}'")
     return out
 
 

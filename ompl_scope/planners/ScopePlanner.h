@@ -196,9 +196,9 @@ namespace ompl_scope
         void setLastLegSearch(bool v) { lastLegSearch_ = v; }
         /** \brief See setLastLegSearch(). */
         bool getLastLegSearch() const { return lastLegSearch_; }
-        /** \brief Weight of the second leg in the proximal cost: C_pos of the candidate plus this
-            times the time from its viewpoint on to the nearest other candidate's (0: the paper's
-            one-step rule). */
+        /** \brief Weight of the flight after the candidate's viewpoint in the proximal cost: with
+            sequence_length >= 2, the open path on through the other cheapest candidates, else the
+            leg on to the nearest other candidate's viewpoint (0: the paper's one-step rule). */
         void setLookahead(double v) { lookahead_ = v; }
         /** \brief See setLookahead(). */
         double getLookahead() const { return lookahead_; }
@@ -266,9 +266,9 @@ namespace ompl_scope
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
         bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
-        double lookahead_{0.5};
+        double lookahead_{1.0};  // with sequence_length 4: 20 seeds, faster on every scene (ScopePlanner.md)
         bool lookaheadGraph_{false};
-        int sequenceLength_{0};
+        int sequenceLength_{4};
         bool lastLegSearch_{false};
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};

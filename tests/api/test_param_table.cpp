@@ -58,7 +58,7 @@ namespace
         {"dither_goals", "commit on dithering: after this many goal changes within dither_radius without dither_gain of coverage, fly on to the current goal (0: off)"},
         {"dither_radius", "radius of a dithering area (m)"},
         {"dither_gain", "coverage that counts as progress over the dithering goals (m^3)"},
-        {"lookahead", "weight of the second leg (time on to the nearest other candidate) in the proximal cost (0: the paper's one-step rule)"},
+        {"lookahead", "weight of the flight after the viewpoint in the proximal cost (the sequence's open path, or the leg to the nearest other candidate; 0: the paper's one-step rule)"},
         // nearest_frontier, fuel, faep
         {"w_dir", "weight of the heading change in the cost (s/rad)"},
         {"min_candidate_dist", "viewpoints closer than this to the vehicle are skipped (m)"},

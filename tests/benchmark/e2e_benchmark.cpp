@@ -139,6 +139,9 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     // A label that is not in the database: an error naming it, non-zero exit.
     EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nope"}, out), 0);
     EXPECT_NE(out.find("no runs of planner 'nope'"), std::string::npos) << out;
+    // The same runs twice in one run set (two databases of the same seeds): refused.
+    EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + "," + db + ":nearest_frontier", db + ":nearest_frontier"}, out), 0);
+    EXPECT_NE(out.find("in another database"), std::string::npos) << out;
     // stops.py on a run folder: one row, with the detour columns of the goals.csv it wrote.
     const std::string runDir = root() + "/full/runs/bench_tiny/nearest_frontier/0";
     ASSERT_EQ(run({"/usr/bin/python3", analysis + "stops.py", runDir}, &out), 0);
