@@ -250,7 +250,13 @@ namespace ompl_scope
                       const std::vector<int> &activated, Candidate &out);
         bool regionSequence(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &activated,
                             Candidate &out);
-        double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
+        bool nearGoal(const Candidate &c) const;  // within 1 m of the current goal: switch_margin applies
+        std::vector<double> legsAround(const std::vector<Candidate> &cands, const std::vector<Eigen::Vector3d> &vps,
+                                       std::size_t i) const;
+        std::size_t bestOfSequence(const PlanningContext &ctx, std::vector<Candidate> &cands,
+                                   const std::vector<Eigen::Vector3d> &vps, const std::vector<Eigen::Vector3d> &arrive,
+                                   const std::vector<std::size_t> &costed, std::size_t best) const;
+                double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
         PlanResult fallback(const PlanningContext &ctx);
         PlanResult emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
                         const std::vector<int> &activated);

@@ -229,7 +229,6 @@ namespace ompl_scope
         if (pool.empty())
             for (std::size_t i = 0; i < cands.size(); ++i)
                 pool.push_back(i);
-        auto nearGoal = [&](const Candidate &c) { return haveGoal_ && (c.vp->position - goal_).norm() < 1.0; };
         // A sequence scores its n cheapest candidates by C_pos alone first: the bound is C_pos's.
         const std::size_t seqN = sequenceLength_ >= 2 && lookahead_ > 0.0 ? (std::size_t)sequenceLength_ : 0;
         // The exact cost needs the route's segment tests, so candidates are costed in the order of a
@@ -250,7 +249,6 @@ namespace ompl_scope
             bound[i] = b * (1.0 - 1e-9);  // below the exact cost despite rounding
         }
         std::stable_sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
-        const double aheadRange = 4.0 * startRange_;  // graph legs: search radius, and the leg when beyond it
         std::size_t best = pool.front();
         double bestCost = std::numeric_limits<double>::infinity();
         std::vector<std::size_t> costed;         // sequence: candidates costed, cheapest first
@@ -298,19 +296,7 @@ namespace ompl_scope
                 // A two-viewpoint sequence: do not fly past a viewpoint that must be come back to.
                 std::vector<double> around;
                 if (lookaheadGraph_)
-                {
-                    // d_skel from this candidate's node, less both viewpoints' offsets from their nodes.
-                    const Eigen::Vector3d ni = graph_->nodes()[c.node].position;
-                    const GraphSearch from = graph_->search({{c.node, 0.0}}, aheadRange);
-                    around.assign(cands.size(), 0.0);
-                    for (std::size_t j = 0; j < cands.size(); ++j)
-                    {
-                        const double d = from.dist[cands[j].node];
-                        const Eigen::Vector3d nj = graph_->nodes()[cands[j].node].position;
-                        around[j] = d >= SkeletonGraph::kInf ? aheadRange
-                                                             : d - (vps[i] - ni).norm() - (vps[j] - nj).norm();
-                    }
-                }
+                    around = legsAround(cands, vps, i);
                 c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive[i], lim.v_max, lim.a_max,
                                                         lookaheadGraph_ ? &around : nullptr);
             }
@@ -324,28 +310,58 @@ namespace ompl_scope
             }
         }
         if (seqN > 0)
-        {
-            // The paper's "viewpoint sequences in the vicinity": each of the n cheapest, followed by
-            // the best order of the others.
-            std::vector<Eigen::Vector3d> pts;
-            for (std::size_t i : costed)
-                pts.push_back(vps[i]);
-            bestCost = std::numeric_limits<double>::infinity();
-            for (std::size_t k = 0; k < costed.size(); ++k)
-            {
-                Candidate &c = cands[costed[k]];
-                c.cost += lookahead_ * scopeOpenPathTime(pts, k, arrive[costed[k]], lim.v_max, lim.a_max);
-                if (nearGoal(c))
-                    c.cost *= 1.0 - switchMargin_;
-                if (c.cost < bestCost || (c.cost == bestCost && costed[k] < best))
-                {
-                    bestCost = c.cost;
-                    best = costed[k];
-                }
-            }
-        }
+            best = bestOfSequence(ctx, cands, vps, arrive, costed, best);
         out = cands[best];
         return true;
+    }
+
+    bool ScopePlanner::nearGoal(const Candidate &c) const
+    {
+        return haveGoal_ && (c.vp->position - goal_).norm() < 1.0;
+    }
+
+    std::vector<double> ScopePlanner::legsAround(const std::vector<Candidate> &cands, const std::vector<Eigen::Vector3d> &vps,
+                                                 std::size_t i) const
+    {
+        // d_skel from candidate i's node, less both viewpoints' offsets from their nodes.
+        const double aheadRange = 4.0 * startRange_;  // search radius, and the leg when beyond it
+        const Eigen::Vector3d ni = graph_->nodes()[cands[i].node].position;
+        const GraphSearch from = graph_->search({{cands[i].node, 0.0}}, aheadRange);
+        std::vector<double> around(cands.size(), 0.0);
+        for (std::size_t j = 0; j < cands.size(); ++j)
+        {
+            const double d = from.dist[cands[j].node];
+            const Eigen::Vector3d nj = graph_->nodes()[cands[j].node].position;
+            around[j] = d >= SkeletonGraph::kInf ? aheadRange : d - (vps[i] - ni).norm() - (vps[j] - nj).norm();
+        }
+        return around;
+    }
+
+    std::size_t ScopePlanner::bestOfSequence(const PlanningContext &ctx, std::vector<Candidate> &cands,
+                                             const std::vector<Eigen::Vector3d> &vps,
+                                             const std::vector<Eigen::Vector3d> &arrive,
+                                             const std::vector<std::size_t> &costed, std::size_t best) const
+    {
+        // The paper's "viewpoint sequences in the vicinity": each of the n cheapest, followed by
+        // the best order of the others.
+        const VehicleLimits &lim = ctx.problem.vehicle;
+        std::vector<Eigen::Vector3d> pts;
+        for (std::size_t i : costed)
+            pts.push_back(vps[i]);
+        double bestCost = std::numeric_limits<double>::infinity();
+        for (std::size_t k = 0; k < costed.size(); ++k)
+        {
+            Candidate &c = cands[costed[k]];
+            c.cost += lookahead_ * scopeOpenPathTime(pts, k, arrive[costed[k]], lim.v_max, lim.a_max);
+            if (nearGoal(c))
+                c.cost *= 1.0 - switchMargin_;
+            if (c.cost < bestCost || (c.cost == bestCost && costed[k] < best))
+            {
+                bestCost = c.cost;
+                best = costed[k];
+            }
+        }
+        return best;
     }
 
     double ScopePlanner::refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const
