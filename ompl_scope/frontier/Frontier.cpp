@@ -72,16 +72,15 @@ namespace ompl_scope
         {
             if (c.viewpoints.empty() || c.born + minAge > updates_)
                 continue;
+            const bool near = std::any_of(c.viewpoints.begin(), c.viewpoints.end(),
+                                          [&](const Viewpoint &v) { return (v.position - p).squaredNorm() < 0.25; });
             // A cluster the camera did not face from the pose reached was not sensed: not hopeless.
-            if (visibleCount(p, yaw, c.samples) == 0)
-                continue;
-            for (const auto &v : c.viewpoints)
-                if ((v.position - p).squaredNorm() < 0.25)
-                {
-                    c.viewpoints.clear();
-                    ++n;
-                    break;
-                }
+            // (The ray casts last: only the few clusters with a viewpoint here pay for them.)
+            if (near && visibleCount(p, yaw, c.samples) > 0)
+            {
+                c.viewpoints.clear();
+                ++n;
+            }
         }
         return n;
     }

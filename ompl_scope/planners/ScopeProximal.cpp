@@ -137,33 +137,31 @@ namespace ompl_scope
     double scopeOpenPathTime(const std::vector<Eigen::Vector3d> &pts, std::size_t from, const Eigen::Vector3d &arrive,
                              double vMax, double aMax)
     {
-        // At most sequence_length (7) points: depth-first over the orders, cut at the best so far.
-        std::vector<bool> used(pts.size(), false);
-        used[from] = true;
-        double best = std::numeric_limits<double>::infinity();
-        std::function<void(std::size_t, const Eigen::Vector3d &, std::size_t, double)> extend =
-            [&](std::size_t at, const Eigen::Vector3d &dir, std::size_t left, double t) {
-                if (t >= best)
-                    return;
-                if (left == 0)
+        // At most sequence_length (7) points: every order of the others, (n - 1)! of them.
+        std::vector<std::size_t> rest;
+        for (std::size_t j = 0; j < pts.size(); ++j)
+            if (j != from)
+                rest.push_back(j);
+        double best = rest.empty() ? 0.0 : std::numeric_limits<double>::infinity();
+        do
+        {
+            double t = 0.0;
+            std::size_t at = from;
+            Eigen::Vector3d dir = arrive;
+            for (std::size_t j : rest)
+            {
+                const Eigen::Vector3d d = pts[j] - pts[at];
+                const double len = d.norm();
+                if (len > 1e-9)
                 {
-                    best = t;
-                    return;
+                    const Eigen::Vector3d u = d / len;
+                    t += len / vMax + scopeInitTime(dir * vMax, u, vMax, aMax);
+                    dir = u;
                 }
-                for (std::size_t j = 0; j < pts.size(); ++j)
-                {
-                    if (used[j])
-                        continue;
-                    const Eigen::Vector3d d = pts[j] - pts[at];
-                    const double len = d.norm();
-                    const Eigen::Vector3d u = len > 1e-9 ? Eigen::Vector3d(d / len) : dir;
-                    const double leg = len / vMax + (len > 1e-9 ? scopeInitTime(dir * vMax, u, vMax, aMax) : 0.0);
-                    used[j] = true;
-                    extend(j, u, left - 1, t + leg);
-                    used[j] = false;
-                }
-            };
-        extend(from, arrive, pts.size() - 1, 0.0);
+                at = j;
+            }
+            best = std::min(best, t);
+        } while (std::next_permutation(rest.begin(), rest.end()));
         return best;
     }
 
