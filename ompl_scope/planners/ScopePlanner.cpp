@@ -50,6 +50,10 @@ namespace ompl_scope
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
         declareParam<bool>("last_leg_search", this, &ScopePlanner::setLastLegSearch, &ScopePlanner::getLastLegSearch,
                            "0,1");
+        declareParam<bool>("secondary_yaw", this, &ScopePlanner::setSecondaryYaw, &ScopePlanner::getSecondaryYaw, "0,1");
+        declareParam<bool>("yaw_time", this, &ScopePlanner::setYawTime, &ScopePlanner::getYawTime, "0,1");
+        declareParam<double>("viewpoint_tolerance", this, &ScopePlanner::setViewpointTolerance,
+                             &ScopePlanner::getViewpointTolerance, "0.0:0.05:0.9");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
         declareParam<int>("sequence_length", this, &ScopePlanner::setSequenceLength, &ScopePlanner::getSequenceLength,

@@ -196,6 +196,22 @@ namespace ompl_scope
         void setLastLegSearch(bool v) { lastLegSearch_ = v; }
         /** \brief See setLastLegSearch(). */
         bool getLastLegSearch() const { return lastLegSearch_; }
+        /** \brief Secondary targets turn the viewpoint's yaw towards the activated nodes one hop
+            from the primary (the paper's III-C; false: the viewpoint's own yaw, most gain). */
+        void setSecondaryYaw(bool v) { secondaryYaw_ = v; }
+        /** \brief See setSecondaryYaw(). */
+        bool getSecondaryYaw() const { return secondaryYaw_; }
+        /** \brief C_pos at least the time to turn to the viewpoint's yaw at yaw_rate_max (the
+            frontier planners' rule; false: the paper's C_pos, translation only). */
+        void setYawTime(bool v) { yawTime_ = v; }
+        /** \brief See setYawTime(). */
+        bool getYawTime() const { return yawTime_; }
+        /** \brief A candidate's viewpoint: of those with at least (1 - tolerance) of the most gain
+            its clusters offer, the quickest to reach in a straight line (with yaw_time: or to turn to; 0: the most gain, the
+            paper's rule). */
+        void setViewpointTolerance(double v) { viewpointTolerance_ = v; }
+        /** \brief See setViewpointTolerance(). */
+        double getViewpointTolerance() const { return viewpointTolerance_; }
         /** \brief Weight of the flight after the candidate's viewpoint in the proximal cost: with
             sequence_length >= 2, the open path on through the other cheapest candidates, else the
             leg on to the nearest other candidate's viewpoint (0: the paper's one-step rule). */
@@ -276,6 +292,9 @@ namespace ompl_scope
         bool lookaheadGraph_{false};
         int sequenceLength_{4};
         bool lastLegSearch_{false};
+        bool secondaryYaw_{true};
+        bool yawTime_{false};
+        double viewpointTolerance_{0.0};
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};
         double ditherGain_{2.0};

@@ -52,6 +52,10 @@ namespace ompl_scope
         // The node's most informative viewpoint over the clusters it owns.
         c.node = node;
         c.vp = nullptr;
+        const Eigen::Vector3d p = ctx.state.position;
+        auto usable = [&](const Viewpoint &vp) {
+            return !ctx.blacklist.contains(vp.position) && (vp.position - p).norm() >= minGoalDist_;
+        };
         for (const auto &cl : assign_->nodes()[node].clusters)
         {
             const FrontierCluster *f = ctx.frontier.find(cl.first);
@@ -59,7 +63,7 @@ namespace ompl_scope
                 continue;
             for (const Viewpoint &vp : f->viewpoints)
             {
-                if (ctx.blacklist.contains(vp.position) || (vp.position - ctx.state.position).norm() < minGoalDist_)
+                if (!usable(vp))
                     continue;
                 if (c.vp == nullptr || vp.gain > c.vp->gain)
                 {
@@ -69,7 +73,41 @@ namespace ompl_scope
                 break;
             }
         }
-        return c.vp != nullptr;
+        if (c.vp == nullptr || viewpointTolerance_ <= 0.0)
+            return c.vp != nullptr;
+        // Nearly as informative is as good: of those, the quickest to reach (straight line, the
+        // turn from the vehicle's velocity), so the goal is not the far side of what it sees.
+        const VehicleLimits &lim = ctx.problem.vehicle;
+        const double floor = (1.0 - viewpointTolerance_) * c.vp->gain;
+        auto quick = [&](const Viewpoint &vp) {
+            const Eigen::Vector3d d = vp.position - p;
+            const double len = d.norm();
+            const double t = len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
+            return yawTime_ ? std::max(t, std::abs(std::remainder(vp.yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max)
+                            : t;
+        };
+        double best = quick(*c.vp);
+        for (const auto &cl : assign_->nodes()[node].clusters)
+        {
+            const FrontierCluster *f = ctx.frontier.find(cl.first);
+            if (f == nullptr)
+                continue;
+            for (const Viewpoint &vp : f->viewpoints)  // sorted by gain, most first
+            {
+                if (vp.gain < floor)
+                    break;
+                if (!usable(vp))
+                    continue;
+                const double t = quick(vp);
+                if (t < best)
+                {
+                    best = t;
+                    c.vp = &vp;
+                    c.cluster = f;
+                }
+            }
+        }
+        return true;
     }
 
     std::vector<Eigen::Vector3d> ScopePlanner::nodePath(const GraphSearch &gs, int node) const
@@ -266,6 +304,8 @@ namespace ompl_scope
                 path.push_back(q);
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
+            if (yawTime_)  // a near viewpoint facing the other way is not a quick one
+                c.cost = std::max(c.cost, std::abs(std::remainder(c.vp->yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max);
             const Eigen::Vector3d last = path.back() - path[path.size() - 2];
             arrive[i] = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
             if (seqN > 0)
@@ -366,6 +406,8 @@ namespace ompl_scope
     {
         // Secondary targets (activated nodes within one hop of the primary) turn the heading
         // towards where exploration goes next, if the primary frontier stays in view.
+        if (!secondaryYaw_)
+            return c.vp->yaw;
         std::vector<Eigen::Vector3d> pts = c.cluster->samples;
         bool any = false;
         for (int nb : graph_->nodes()[c.node].adj)

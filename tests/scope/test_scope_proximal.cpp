@@ -34,6 +34,16 @@ namespace
         w.commit();
     }
 
+    // Unknown pillars at x = 8.5, 10.5 and 15; best viewpoints near x = 8.8 (facing +x), 10.2,
+    // 13.0 and 17.5 (facing -x).
+    void threePillars(World &w)
+    {
+        w.pillar(8.5, 1.5, 0.6);
+        w.pillar(10.5, 1.5, 0.6);
+        w.pillar(15.0, 1.5, 0.6);
+        w.commit();
+    }
+
     PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0,
                         bool lastLegSearch = false)
     {
@@ -128,10 +138,7 @@ TEST(ScopeProximal, SequenceTakesTheNearerEndOfTheLineFirst)
     // is 13.0 ahead; but from there the flight passes the vehicle again on the way to 10.2. Over
     // the sequence, the viewpoint behind comes first, then the two ahead, with one reversal.
     World w(kCorridor, true);
-    w.pillar(8.5, 1.5, 0.6);
-    w.pillar(10.5, 1.5, 0.6);
-    w.pillar(15.0, 1.5, 0.6);
-    w.commit();
+    threePillars(w);
     ASSERT_EQ(w.frontier.clusters().size(), 3u);
     const double x0 = 11.8;
     const PlanResult nearest = planOnce(w, at(x0, 0.0), 0.5, 0);
@@ -184,4 +191,123 @@ TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
     ASSERT_EQ(r.status, PlanResult::Status::Goal);
     EXPECT_FALSE(w.blacklist.contains(r.goal));
     EXPECT_GT((r.goal - first.goal).norm(), 1.0);
+}
+
+TEST(ScopeProximal, SecondaryTargetsTurnTheViewpointsYaw)
+{
+    // Pillars close together along the corridor, so the target node's neighbours own frontier
+    // too. Without secondary targets the goal's yaw is its viewpoint's own (most gain); with them
+    // the same goal is flown to with the yaw turned towards the neighbours, in at least one pose.
+    World w(kCorridor, true);
+    threePillars(w);
+    auto viewpointYaw = [&](const Eigen::Vector3d &goal) {
+        for (const FrontierCluster &c : w.frontier.clusters())
+            for (const Viewpoint &vp : c.viewpoints)
+                if ((vp.position - goal).norm() < 1e-9)
+                    return vp.yaw;
+        return std::nan("");
+    };
+    int turned = 0;
+    for (double x : {6.0, 11.8, 13.5, 17.0})
+    {
+        ScopePlanner own(w.si), secondary(w.si);
+        own.setSecondaryYaw(false);
+        const PlanResult a = own.plan(w.context(at(x, 0.0)));
+        const PlanResult b = secondary.plan(w.context(at(x, 0.0)));
+        ASSERT_EQ(a.status, PlanResult::Status::Goal) << "x " << x;
+        ASSERT_EQ(b.status, PlanResult::Status::Goal) << "x " << x;
+        ASSERT_LT((a.goal - b.goal).norm(), 1e-9) << "the yaw rule must not change the goal";
+        EXPECT_NEAR(a.yaw, viewpointYaw(a.goal), 1e-12) << "x " << x;
+        turned += std::abs(std::remainder(a.yaw - b.yaw, 2.0 * M_PI)) > 1e-3;
+    }
+    EXPECT_GE(turned, 1) << "no pose where the secondary targets turn the yaw: the test shows nothing";
+}
+
+TEST(ScopeProximal, YawTimeChargesTheTurnToTheViewpointsYaw)
+{
+    // Two pillars, the second near the corridor's end (its best viewpoint on its near side, facing
+    // +x; the first's faces -x), the vehicle at rest between them, facing +x or -x. With
+    // yaw_time, C_pos is at least the time to turn to the viewpoint's yaw: of the goals chosen
+    // at the two headings, the one chosen at a heading must cost no more at that heading than the
+    // other; and somewhere the heading must change the choice (without yaw_time it never does).
+    World w(kCorridor, true);
+    threePillars(w);
+    w.problem.vehicle.yaw_rate_max = 0.5;  // a slow turn, so that it outweighs a few metres
+    const VehicleLimits &lim = w.problem.vehicle;
+    auto planAt = [&](double x, double yaw, bool yawTime) {
+        ScopePlanner p(w.si);
+        p.setLookahead(0.0);
+        p.setSecondaryYaw(false);  // the emitted yaw is the viewpoint's, the one costed
+        p.setYawTime(yawTime);
+        p.setUsePir(false);  // every candidate in the choice, not only an isolated pocket's
+        VehicleState s = at(x, 0.0);
+        s.yaw = yaw;
+        return p.plan(w.context(s));
+    };
+    auto cost = [&](const PlanResult &r, double x, double yaw) {
+        std::vector<Eigen::Vector3d> route{at(x, 0.0).position};
+        route.insert(route.end(), r.path.begin(), r.path.end());
+        route.push_back(r.goal);
+        const double c = scopePositionCost(route, Eigen::Vector3d::Zero(), lim.v_max, lim.a_max, lim.v_max);
+        return std::max(c, std::abs(std::remainder(r.yaw - yaw, 2.0 * M_PI)) / lim.yaw_rate_max);
+    };
+    int changed = 0;
+    for (double x = 11.0; x < 14.05; x += 0.25)
+    {
+        const PlanResult f0 = planAt(x, 0.0, false), f1 = planAt(x, M_PI, false);
+        ASSERT_EQ(f0.status, PlanResult::Status::Goal);
+        EXPECT_LT((f0.goal - f1.goal).norm(), 1e-9) << "x " << x << ": without yaw_time the yaw must not matter";
+        const PlanResult r0 = planAt(x, 0.0, true), r1 = planAt(x, M_PI, true);
+        ASSERT_EQ(r0.status, PlanResult::Status::Goal);
+        ASSERT_EQ(r1.status, PlanResult::Status::Goal);
+        EXPECT_LE(cost(r0, x, 0.0), cost(r1, x, 0.0) + 1e-9) << "x " << x;
+        EXPECT_LE(cost(r1, x, M_PI), cost(r0, x, M_PI) + 1e-9) << "x " << x;
+        changed += (r0.goal - r1.goal).norm() > 1e-9;
+    }
+    EXPECT_GE(changed, 1) << "the heading never changed the choice: the test shows nothing";
+}
+
+TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)
+{
+    // Two pillars, the vehicle at rest at x = 12. A pillar's most informative viewpoint can be on
+    // its far side (the paper's rule takes it). With viewpoint_tolerance 0.2 the goal is, of the
+    // goal cluster's viewpoints with at least 0.8 of its most gain (and not under the vehicle),
+    // the quickest to reach in a straight line from rest.
+    World w(kCorridor, true);
+    w.pillar(9.0, 1.5, 0.6);
+    w.pillar(16.5, 1.5, 0.6);
+    w.commit();
+    const VehicleLimits &lim = w.problem.vehicle;
+    const VehicleState s = at(12.0, 0.0);
+    auto planWith = [&](double tol) {
+        ScopePlanner p(w.si);
+        p.setViewpointTolerance(tol);
+        return p.plan(w.context(s));
+    };
+    const PlanResult most = planWith(0.0), quick = planWith(0.2);
+    ASSERT_EQ(most.status, PlanResult::Status::Goal);
+    ASSERT_EQ(quick.status, PlanResult::Status::Goal);
+    auto time = [&](const Eigen::Vector3d &q) {
+        const Eigen::Vector3d d = q - s.position;
+        return d.norm() / lim.v_max + scopeInitTime(s.velocity, d.normalized(), lim.v_max, lim.a_max);
+    };
+    const FrontierCluster *home = nullptr;
+    for (const FrontierCluster &c : w.frontier.clusters())
+        for (const Viewpoint &vp : c.viewpoints)
+            if ((vp.position - quick.goal).norm() < 1e-9)
+                home = &c;
+    ASSERT_NE(home, nullptr) << "the goal is no viewpoint of the map's clusters";
+    int top = 0;
+    for (const Viewpoint &vp : home->viewpoints)
+        if ((vp.position - s.position).norm() >= 0.75)
+            top = std::max(top, vp.gain);
+    for (const Viewpoint &vp : home->viewpoints)
+    {
+        if ((vp.position - quick.goal).norm() < 1e-9)
+            EXPECT_GE(vp.gain, 0.8 * top);
+        else if (vp.gain >= 0.8 * top && (vp.position - s.position).norm() >= 0.75)
+            EXPECT_GE(time(vp.position), time(quick.goal) - 1e-9) << "a quicker viewpoint at " << vp.position.transpose();
+    }
+    EXPECT_GT((quick.goal - most.goal).norm(), 0.5) << "the tolerance changed nothing: the test shows nothing";
+    EXPECT_LT(time(quick.goal), time(most.goal));
 }
