@@ -294,7 +294,7 @@ namespace ompl_scope
         bool lastLegSearch_{false};
         bool secondaryYaw_{true};
         bool yawTime_{false};
-        double viewpointTolerance_{0.0};
+        double viewpointTolerance_{0.2};  // 20 seeds: faster on every scene (ScopePlanner.md, session 9)
         int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
         double ditherRadius_{1.5};
         double ditherGain_{2.0};

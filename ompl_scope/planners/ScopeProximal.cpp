@@ -83,8 +83,10 @@ namespace ompl_scope
             const Eigen::Vector3d d = vp.position - p;
             const double len = d.norm();
             const double t = len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
-            return yawTime_ ? std::max(t, std::abs(std::remainder(vp.yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max)
-                            : t;
+            const double q = yawTime_ ? std::max(t, std::abs(std::remainder(vp.yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max)
+                                      : t;
+            // Goal stability, as between candidates: near-equal viewpoints must not trade places.
+            return haveGoal_ && (vp.position - goal_).norm() < 1.0 ? q * (1.0 - switchMargin_) : q;
         };
         double best = quick(*c.vp);
         for (const auto &cl : assign_->nodes()[node].clusters)

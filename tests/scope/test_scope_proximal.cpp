@@ -48,6 +48,9 @@ namespace
                         bool lastLegSearch = false)
     {
         ScopePlanner p(w.si);
+        // The scenes are laid out around each pillar's most informative viewpoint (the paper's
+        // rule), whatever the default; ViewpointToleranceTakesTheQuickestNearlyBestViewpoint tests the other.
+        p.setViewpointTolerance(0.0);
         p.setLookahead(lookahead);
         p.setSequenceLength(sequence);
         p.setLastLegSearch(lastLegSearch);
