@@ -57,6 +57,12 @@ namespace ompl_scope
         double escapeDistance() const { return escape_; }
         /** \brief Sets escapeDistance() (m, >= 0). */
         void setEscapeDistance(double d) { escape_ = d; }
+        /** \brief Wall-clock guard (s) for lattice searches on this map, beside their expansion
+            bounds: `normal` unless the wall guard is off, then unlimited. */
+        double searchWallBudget(double normal) const { return wallGuard_ ? normal : 1e12; }
+        /** \brief Lets searches on this map stop on wall time too (true) or on expansions only
+            (false: deterministic mode, so that a run repeats under any load). */
+        void setSearchWallGuard(bool on) { wallGuard_ = on; }
         /** \brief True when the straight segment a-b is valid: segmentFreeInGrid, and FCL at
             samples every half voxel. */
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
@@ -75,6 +81,7 @@ namespace ompl_scope
         OctomapMirror &mirror_;
         double radius_;
         double escape_{0.3};
+        bool wallGuard_{true};
         mutable std::size_t fclQueries_{0};
         mutable std::mutex mutex_;  // FCL objects are rebuilt lazily; OMPL may call from threads
         std::unique_ptr<FclState> fcl_;

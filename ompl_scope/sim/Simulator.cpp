@@ -60,6 +60,8 @@ namespace ompl_scope
     {
         si_ = si;
         checker_ = std::make_shared<MapValidityChecker>(si, *map_, *mirror_, problem_.vehicle.radius);
+        // A search stopped by the clock under load would make a deterministic run differ.
+        checker_->setSearchWallGuard(!options_.deterministic);
         si->setStateValidityChecker(checker_);
         si->setMotionValidator(std::make_shared<MapMotionValidator>(si, checker_));
     }

@@ -16,7 +16,8 @@ namespace ompl_scope
         // Expansion-bounded (deterministic); the wall budget is only a guard.
         search_.params().max_expansions = 200000;
         planner_.params().escape_distance = checker.escapeDistance();
-        search_.params().time_budget = 2.0;
+        search_.params().time_budget = checker.searchWallBudget(2.0);
+        planner_.params().search.time_budget = checker.searchWallBudget(planner_.params().search.time_budget);
         search_.params().step = 2 * checker.resolution();
     }
 

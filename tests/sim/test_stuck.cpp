@@ -290,3 +290,24 @@ TEST(Stuck, NoCoverageProgressEndsTheRun)
     EXPECT_LT(r.exploration_time_s, lastGain + timeout + 0.2);
     EXPECT_EQ(r.collisions, 0u);
 }
+
+// Searches that stop on the wall clock make a deterministic run depend on the machine's load
+// (session 9: an A* of the trajectory stage ran out of its 2 s under five processes on two cores,
+// and one run of a study differed from the same seed run alone). In deterministic mode the
+// simulator turns the wall guard of every search on its map off; otherwise it stays.
+TEST(Stuck, DeterministicModeSearchesStopOnExpansionsOnly)
+{
+    const Problem p = twoRooms(0.8);
+    for (bool deterministic : {true, false})
+    {
+        SimOptions o;
+        o.deterministic = deterministic;
+        ExplorationSetup setup(p, o);
+        const auto &checker = setup.simulator().checker();
+        ASSERT_TRUE(checker);
+        if (deterministic)
+            EXPECT_GT(checker->searchWallBudget(2.0), 1e9);
+        else
+            EXPECT_DOUBLE_EQ(checker->searchWallBudget(2.0), 2.0);
+    }
+}
