@@ -22,6 +22,15 @@ namespace ompl_scope
         return t;
     }
 
+    namespace
+    {
+        // Time to turn from yaw to the viewpoint's yaw at the vehicle's yaw rate (yaw_time).
+        double yawTurnTime(double vpYaw, double yaw, const VehicleLimits &lim)
+        {
+            return std::abs(std::remainder(vpYaw - yaw, 2.0 * M_PI)) / lim.yaw_rate_max;
+        }
+    }  // namespace
+
     double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
                              double aMax, double vzMax)
     {
@@ -49,7 +58,8 @@ namespace ompl_scope
 
     bool ScopePlanner::bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const
     {
-        // The node's most informative viewpoint over the clusters it owns.
+        // The node's most informative viewpoint over the clusters it owns (with viewpoint_tolerance,
+        // the quickest of the nearly most informative).
         c.node = node;
         c.vp = nullptr;
         const Eigen::Vector3d p = ctx.state.position;
@@ -82,9 +92,9 @@ namespace ompl_scope
         auto quick = [&](const Viewpoint &vp) {
             const Eigen::Vector3d d = vp.position - p;
             const double len = d.norm();
-            const double t = len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
-            const double q = yawTime_ ? std::max(t, std::abs(std::remainder(vp.yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max)
-                                      : t;
+            double q = len < 1e-9 ? 0.0 : len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
+            if (yawTime_)
+                q = std::max(q, yawTurnTime(vp.yaw, ctx.state.yaw, lim));
             // Goal stability, as between candidates: near-equal viewpoints must not trade places.
             return haveGoal_ && (vp.position - goal_).norm() < 1.0 ? q * (1.0 - switchMargin_) : q;
         };
@@ -307,7 +317,7 @@ namespace ompl_scope
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
             if (yawTime_)  // a near viewpoint facing the other way is not a quick one
-                c.cost = std::max(c.cost, std::abs(std::remainder(c.vp->yaw - ctx.state.yaw, 2.0 * M_PI)) / lim.yaw_rate_max);
+                c.cost = std::max(c.cost, yawTurnTime(c.vp->yaw, ctx.state.yaw, lim));
             const Eigen::Vector3d last = path.back() - path[path.size() - 2];
             arrive[i] = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
             if (seqN > 0)
