@@ -179,8 +179,8 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "node_viewpoints");
             for (int id : assign_->activatedIds())
             {
-                Candidate c;
-                if (bestViewpoint(ctx, id, c))
+                Candidate c;  // only whether one exists: the tolerance pass is the proximal stage's
+                if (bestViewpoint(ctx, id, c, false))
                     activated.push_back(id);
             }
         }

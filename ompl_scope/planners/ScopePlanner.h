@@ -259,7 +259,8 @@ namespace ompl_scope
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);
-        bool bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const;
+        // refine false: the most gain only (enough to know whether the node has a target).
+        bool bestViewpoint(const PlanningContext &ctx, int node, Candidate &c, bool refine = true) const;
         std::vector<Eigen::Vector3d> nodePath(const GraphSearch &gs, int node) const;
         std::vector<Eigen::Vector3d> route(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c);
         bool proximal(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &hops,

@@ -56,7 +56,7 @@ namespace ompl_scope
         return L / vMax + tInit + turns + dz / vzMax;
     }
 
-    bool ScopePlanner::bestViewpoint(const PlanningContext &ctx, int node, Candidate &c) const
+    bool ScopePlanner::bestViewpoint(const PlanningContext &ctx, int node, Candidate &c, bool refine) const
     {
         // The node's most informative viewpoint over the clusters it owns (with viewpoint_tolerance,
         // the quickest of the nearly most informative).
@@ -83,7 +83,7 @@ namespace ompl_scope
                 break;
             }
         }
-        if (c.vp == nullptr || viewpointTolerance_ <= 0.0)
+        if (c.vp == nullptr || !refine || viewpointTolerance_ <= 0.0)
             return c.vp != nullptr;
         // Nearly as informative is as good: of those, the quickest to reach (straight line, the
         // turn from the vehicle's velocity), so the goal is not the far side of what it sees.
