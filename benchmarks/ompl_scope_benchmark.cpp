@@ -8,6 +8,7 @@
 #include "ompl_scope/planners/Registry.h"
 #include "ompl_scope/util/Error.h"
 
+#include <unistd.h>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -16,7 +17,6 @@
 #include <iostream>
 #include <set>
 #include <sstream>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace ompl_scope;
@@ -31,7 +31,10 @@ namespace
         "         [--oracle-cache DIR] [--no-figures] [--run-timeout S]\n"
         "       ompl_scope_benchmark --merge DIR... --out DIR [--no-figures]\n";
 
-    double number(const std::string &flag, const std::string &v) { return cliNumber(flag, v); }
+    double number(const std::string &flag, const std::string &v)
+    {
+        return cliNumber(flag, v);
+    }
 
     std::string selfPath()
     {
@@ -99,7 +102,8 @@ namespace
                 if (fs::exists(recordPath(dst)))
                 {
                     if (r.label != "oracle")
-                        std::fprintf(stderr, "[benchmark] warning: %s/%s/%d is in more than one input; keeping the first\n",
+                        std::fprintf(stderr,
+                                     "[benchmark] warning: %s/%s/%d is in more than one input; keeping the first\n",
                                      r.problem.c_str(), r.label.c_str(), r.run);
                     continue;
                 }
@@ -138,12 +142,14 @@ int main(int argc, char **argv)
         for (std::size_t i = 0; i < args.size(); ++i)
         {
             const std::string f = args[i];
-            auto v = [&]() -> std::string {
+            auto v = [&]() -> std::string
+            {
                 if (i + 1 >= args.size())
                     throw InputError("command line", f, "missing value");
                 return args[++i];
             };
-            auto many = [&](std::vector<std::string> &dst) {
+            auto many = [&](std::vector<std::string> &dst)
+            {
                 while (i + 1 < args.size() && args[i + 1].rfind("--", 0) != 0)
                     dst.push_back(args[++i]);
                 if (dst.empty())
@@ -248,7 +254,8 @@ int main(int argc, char **argv)
         // Oracle cache: the oracle is deterministic, so a run keyed by the problem file's text
         // is reused across studies.
         auto cacheDir = [&](const Job &j) {
-            return (fs::path(o.oracleCache) / (j.problem + "-" + fnv1a(readFile(j.problemFile) + "|oracle-v2"))).string();
+            return (fs::path(o.oracleCache) / (j.problem + "-" + fnv1a(readFile(j.problemFile) + "|oracle-v2")))
+                .string();
         };
         std::vector<Job> todo;
         std::size_t done = 0;
@@ -272,19 +279,22 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "[benchmark] %zu runs (%zu already done), %d at a time, shard %d/%d\n", jobs.size(), done,
                      o.jobs, o.shardIndex, o.shardCount);
         const std::string self = selfPath();
-        const BatchResult br = runBatch(self, todo, done, o.jobs, o.maps, o.runTimeout, [&](const Job &j) {
-            // Every finished run is in its problem's log at once, so nothing is lost on a crash.
-            std::vector<Job> same;
-            for (const auto &k : jobs)
-                if (k.problem == j.problem)
-                    same.push_back(k);
-            writeLogs(o.out, recordsOf(o.out, same));
-            if (j.planner.label == "oracle" && !o.oracleCache.empty())
+        const BatchResult br = runBatch(
+            self, todo, done, o.jobs, o.maps, o.runTimeout,
+            [&](const Job &j)
             {
-                fs::create_directories(cacheDir(j));
-                fs::copy(j.dir, cacheDir(j), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-            }
-        });
+                // Every finished run is in its problem's log at once, so nothing is lost on a crash.
+                std::vector<Job> same;
+                for (const auto &k : jobs)
+                    if (k.problem == j.problem)
+                        same.push_back(k);
+                writeLogs(o.out, recordsOf(o.out, same));
+                if (j.planner.label == "oracle" && !o.oracleCache.empty())
+                {
+                    fs::create_directories(cacheDir(j));
+                    fs::copy(j.dir, cacheDir(j), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+                }
+            });
         for (const auto &f : br.failed)
             std::fprintf(stderr, "[benchmark] failed: %s\n", f.c_str());
         const int rc = finish(o.out, recordsOf(o.out, jobs), o.figures);

@@ -3,8 +3,8 @@
 #include "ompl_scope/world/Observability.h"
 #include "ompl_scope/world/Problem.h"
 
-#include <cstdio>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <string>
 
@@ -30,44 +30,48 @@ namespace
 int main(int argc, char **argv)
 {
     using namespace ompl_scope;
-    return harness::guardedMain("ompl_scope_scene_info", [&]() {
-        std::string problemFile, maps;
-        ObservabilityOptions o;
-        for (int i = 1; i < argc; ++i)
+    return harness::guardedMain(
+        "ompl_scope_scene_info",
+        [&]()
         {
-            const std::string f = argv[i];
-            auto value = [&]() { return ompl_scope::harness::cliValue(argc, argv, i); };
-            if (f == "--problem")
-                problemFile = value();
-            else if (f == "--maps")
-                maps = value();
-            else if (f == "--spacing")
-                o.spacing = positive(f, value());
-            else if (f == "--angle-step")
-                o.angle_step_deg = positive(f, value());
-            else if (f == "--anywhere")
-                o.viewpoints_in_task_box = false;
-            else if (f == "--help" || f == "-h")
+            std::string problemFile, maps;
+            ObservabilityOptions o;
+            for (int i = 1; i < argc; ++i)
             {
-                std::printf("%s", kUsage);
-                return 0;
+                const std::string f = argv[i];
+                auto value = [&]() { return ompl_scope::harness::cliValue(argc, argv, i); };
+                if (f == "--problem")
+                    problemFile = value();
+                else if (f == "--maps")
+                    maps = value();
+                else if (f == "--spacing")
+                    o.spacing = positive(f, value());
+                else if (f == "--angle-step")
+                    o.angle_step_deg = positive(f, value());
+                else if (f == "--anywhere")
+                    o.viewpoints_in_task_box = false;
+                else if (f == "--help" || f == "-h")
+                {
+                    std::printf("%s", kUsage);
+                    return 0;
+                }
+                else
+                    throw InputError("command line", f, "unknown option");
             }
-            else
-                throw InputError("command line", f, "unknown option");
-        }
-        if (problemFile.empty())
-            throw InputError("command line", "--problem", "required");
-        const Problem p = loadProblem(problemFile, maps);
-        const Scene s = buildScene(p);
-        o.clearance = p.vehicle.radius;
-        o.range = p.sensor.range;
-        o.vfov_deg = p.sensor.vfov_deg;
-        const ObservabilityReport r = analyseObservability(*s.truth, p.task_box, p.start, o);
-        std::printf("{\n  \"problem\": \"%s\",\n  \"task_box_m3\": %.3f,\n  \"occupied_m3\": %.3f,\n"
-                    "  \"free_m3\": %.3f,\n  \"reachable_free_m3\": %.3f,\n  \"observable_m3\": %.3f,\n"
-                    "  \"viewpoints\": %zu,\n  \"viewpoints_in_task_box\": %s,\n  \"spacing_m\": %g,\n  \"angle_step_deg\": %g\n}\n",
-                    p.name.c_str(), r.task_box_m3, r.occupied_m3, r.free_m3, r.reachable_free_m3, r.observable_m3,
-                    r.viewpoints, o.viewpoints_in_task_box ? "true" : "false", o.spacing, o.angle_step_deg);
-        return 0;
-    });
+            if (problemFile.empty())
+                throw InputError("command line", "--problem", "required");
+            const Problem p = loadProblem(problemFile, maps);
+            const Scene s = buildScene(p);
+            o.clearance = p.vehicle.radius;
+            o.range = p.sensor.range;
+            o.vfov_deg = p.sensor.vfov_deg;
+            const ObservabilityReport r = analyseObservability(*s.truth, p.task_box, p.start, o);
+            std::printf(
+                "{\n  \"problem\": \"%s\",\n  \"task_box_m3\": %.3f,\n  \"occupied_m3\": %.3f,\n"
+                "  \"free_m3\": %.3f,\n  \"reachable_free_m3\": %.3f,\n  \"observable_m3\": %.3f,\n"
+                "  \"viewpoints\": %zu,\n  \"viewpoints_in_task_box\": %s,\n  \"spacing_m\": %g,\n  \"angle_step_deg\": %g\n}\n",
+                p.name.c_str(), r.task_box_m3, r.occupied_m3, r.free_m3, r.reachable_free_m3, r.observable_m3,
+                r.viewpoints, o.viewpoints_in_task_box ? "true" : "false", o.spacing, o.angle_step_deg);
+            return 0;
+        });
 }

@@ -2,8 +2,8 @@
    its growth. The benchmark harness runs every exploration in its own child process, which hides
    leaks from its own memory column; a user who reuses the planners in a long-lived process (a
    ROS node, a study driver) does not get that protection, so this tool checks it. */
-#include "ompl_scope/sim/ExplorationSetup.h"
 #include "harness/Cli.h"
+#include "ompl_scope/sim/ExplorationSetup.h"
 #include "ompl_scope/util/AtomicFile.h"
 #include "ompl_scope/util/Error.h"
 
@@ -116,65 +116,70 @@ namespace
 int main(int argc, char **argv)
 {
     using namespace ompl_scope;
-    return harness::guardedMain("ompl_scope_soak", [&]() {
-        const Args a = parse(argc, argv);
-        ompl::RNG::setSeed(a.seed == 0 ? 1 : a.seed);
-        ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-        std::ostringstream csv;
-        csv << "index,round,problem,planner,seed,completed,terminated_by,exploration_time_s,coverage_m3,collisions,"
-               "resident_mb\n";
-        std::printf("%s", csv.str().c_str());
-        double afterRound2 = 0, last = 0;
-        int index = 0, failures = 0;
-        for (int r = 1; r <= a.rounds; ++r)
+    return harness::guardedMain(
+        "ompl_scope_soak",
+        [&]()
         {
-            for (const auto &problem : a.problems)
-                for (const auto &name : a.planners)
-                {
-                    SimOptions opt;
-                    opt.deterministic = true;
-                    opt.seed = a.seed + (std::uint32_t)(r - 1);
-                    opt.time_limit_s = a.timeLimit;
-                    opt.threads = 0;  // one process has the machine
-                    double mb = 0;
-                    std::string line;
+            const Args a = parse(argc, argv);
+            ompl::RNG::setSeed(a.seed == 0 ? 1 : a.seed);
+            ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
+            std::ostringstream csv;
+            csv << "index,round,problem,planner,seed,completed,terminated_by,exploration_time_s,coverage_m3,collisions,"
+                   "resident_mb\n";
+            std::printf("%s", csv.str().c_str());
+            double afterRound2 = 0, last = 0;
+            int index = 0, failures = 0;
+            for (int r = 1; r <= a.rounds; ++r)
+            {
+                for (const auto &problem : a.problems)
+                    for (const auto &name : a.planners)
                     {
-                        ExplorationSetup setup(problem, a.maps, opt);
-                        setup.setPlannerByName(name);
-                        setup.setup();
-                        const double limit = (a.timeLimit > 0 ? a.timeLimit : setup.problem().time_limit) * 50.0 + 600.0;
-                        setup.solve(limit);
-                        const ExplorationResult &res = setup.explorationPlanner()->lastResult();
-                        failures += res.collisions > 0 ? 1 : 0;
-                        char b[512];
-                        std::snprintf(b, sizeof b, "%d,%d,%s,%s,%u,%d,%s,%.3f,%.2f,%zu", ++index, r,
-                                      setup.problem().name.c_str(), name.c_str(), opt.seed, (int)res.completed,
-                                      res.terminated_by.c_str(), res.exploration_time_s, res.coverage_m3,
-                                      res.collisions);
-                        line = b;
-                    }  // everything of this run is released here
-                    mb = residentMb();
-                    char b[64];
-                    std::snprintf(b, sizeof b, ",%.1f\n", mb);
-                    line += b;
-                    csv << line;
-                    std::printf("%s", line.c_str());
-                    std::fflush(stdout);
-                    last = mb;
-                }
-            if (r == 2)
-                afterRound2 = last;
-        }
-        if (!a.out.empty())
-            writeFileAtomically(a.out, [&](std::ostream &o) { o << csv.str(); });
-        const double growth = afterRound2 > 0 ? last / afterRound2 - 1.0 : 0.0;
-        std::fprintf(stderr, "[soak] resident after round 2: %.1f MB, after round %d: %.1f MB (%+.1f %%, bound %.1f %%)\n",
-                     afterRound2, a.rounds, last, 100.0 * growth, 100.0 * a.maxGrowth);
-        if (failures > 0)
-        {
-            std::fprintf(stderr, "[soak] %d runs touched the truth\n", failures);
-            return 1;
-        }
-        return growth > a.maxGrowth ? 1 : 0;
-    });
+                        SimOptions opt;
+                        opt.deterministic = true;
+                        opt.seed = a.seed + (std::uint32_t)(r - 1);
+                        opt.time_limit_s = a.timeLimit;
+                        opt.threads = 0;  // one process has the machine
+                        double mb = 0;
+                        std::string line;
+                        {
+                            ExplorationSetup setup(problem, a.maps, opt);
+                            setup.setPlannerByName(name);
+                            setup.setup();
+                            const double limit =
+                                (a.timeLimit > 0 ? a.timeLimit : setup.problem().time_limit) * 50.0 + 600.0;
+                            setup.solve(limit);
+                            const ExplorationResult &res = setup.explorationPlanner()->lastResult();
+                            failures += res.collisions > 0 ? 1 : 0;
+                            char b[512];
+                            std::snprintf(b, sizeof b, "%d,%d,%s,%s,%u,%d,%s,%.3f,%.2f,%zu", ++index, r,
+                                          setup.problem().name.c_str(), name.c_str(), opt.seed, (int)res.completed,
+                                          res.terminated_by.c_str(), res.exploration_time_s, res.coverage_m3,
+                                          res.collisions);
+                            line = b;
+                        }  // everything of this run is released here
+                        mb = residentMb();
+                        char b[64];
+                        std::snprintf(b, sizeof b, ",%.1f\n", mb);
+                        line += b;
+                        csv << line;
+                        std::printf("%s", line.c_str());
+                        std::fflush(stdout);
+                        last = mb;
+                    }
+                if (r == 2)
+                    afterRound2 = last;
+            }
+            if (!a.out.empty())
+                writeFileAtomically(a.out, [&](std::ostream &o) { o << csv.str(); });
+            const double growth = afterRound2 > 0 ? last / afterRound2 - 1.0 : 0.0;
+            std::fprintf(stderr,
+                         "[soak] resident after round 2: %.1f MB, after round %d: %.1f MB (%+.1f %%, bound %.1f %%)\n",
+                         afterRound2, a.rounds, last, 100.0 * growth, 100.0 * a.maxGrowth);
+            if (failures > 0)
+            {
+                std::fprintf(stderr, "[soak] %d runs touched the truth\n", failures);
+                return 1;
+            }
+            return growth > a.maxGrowth ? 1 : 0;
+        });
 }

@@ -22,7 +22,8 @@ namespace
         char *end = nullptr;
         const long v = std::strtol(text, &end, 10);
         if (end == text || *end != '\0' || v < 0 || v > 4294967295L)
-            throw ompl_scope::InputError(file, option, std::string("expected a non-negative integer, got '") + text + "'");
+            throw ompl_scope::InputError(file, option,
+                                         std::string("expected a non-negative integer, got '") + text + "'");
         return v;
     }
 }  // namespace
@@ -52,7 +53,8 @@ int main(int argc, char **argv)
                     openFrom = v;
             }
             else if (!arg.empty() && arg[0] == '-')
-                throw ompl_scope::InputError(file.empty() ? "<args>" : file, arg, std::string("unknown option (") + kUsage + ")");
+                throw ompl_scope::InputError(file.empty() ? "<args>" : file, arg,
+                                             std::string("unknown option (") + kUsage + ")");
             else if (file.empty())
                 file = arg;
             else
@@ -63,11 +65,12 @@ int main(int argc, char **argv)
         const ompl_scope::tsp::TsplibInstance instance = ompl_scope::tsp::readTsplib(file);
         const int n = instance.costs.size();
         if (openFrom == 0 || openFrom > n)
-            throw ompl_scope::InputError(file, "--open-from",
-                                         "expected a node in 1.." + std::to_string(n) + ", got " + std::to_string(openFrom));
-        const ompl_scope::tsp::Tour tour = openFrom > 0
-                                               ? ompl_scope::tsp::solveOpenPath(instance.costs, (int)openFrom - 1, options)
-                                               : ompl_scope::tsp::solveTour(instance.costs, options);
+            throw ompl_scope::InputError(
+                file, "--open-from",
+                "expected a node in 1.." + std::to_string(n) + ", got " + std::to_string(openFrom));
+        const ompl_scope::tsp::Tour tour =
+            openFrom > 0 ? ompl_scope::tsp::solveOpenPath(instance.costs, (int)openFrom - 1, options) :
+                           ompl_scope::tsp::solveTour(instance.costs, options);
         std::ostringstream out;
         out.precision(15);
         out << tour.cost << "\n";

@@ -2,13 +2,13 @@
 
 #include "ompl_scope/util/AtomicFile.h"
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <map>
 #include <set>
-#include <sys/wait.h>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 
@@ -33,7 +33,8 @@ namespace ompl_scope
                     for (const auto &r : fs::directory_iterator(l.path()))
                     {
                         const std::string idx = r.path().filename().string();
-                        if (!r.is_directory() || idx.empty() || idx.find_first_not_of("0123456789") != std::string::npos)
+                        if (!r.is_directory() || idx.empty() ||
+                            idx.find_first_not_of("0123456789") != std::string::npos)
                             continue;
                         if (fs::exists(recordPath(r.path().string())))
                             refs.push_back({p.path().filename().string(), l.path().filename().string(), std::stoi(idx),
@@ -41,9 +42,9 @@ namespace ompl_scope
                     }
                 }
             }
-            std::sort(refs.begin(), refs.end(), [](const RecordRef &a, const RecordRef &b) {
-                return std::tie(a.problem, a.label, a.run) < std::tie(b.problem, b.label, b.run);
-            });
+            std::sort(refs.begin(), refs.end(),
+                      [](const RecordRef &a, const RecordRef &b)
+                      { return std::tie(a.problem, a.label, a.run) < std::tie(b.problem, b.label, b.run); });
             return refs;
         }
 
@@ -195,7 +196,8 @@ namespace ompl_scope
             int rc = runCommand({"/usr/bin/python3", analysis + "table.py", db, out}, output);
             if (figures)
             {
-                const int rf = runCommand({"/usr/bin/python3", analysis + "figures.py", db, (fs::path(out) / "figures").string()}, output);
+                const int rf = runCommand(
+                    {"/usr/bin/python3", analysis + "figures.py", db, (fs::path(out) / "figures").string()}, output);
                 rc = rc != 0 ? rc : rf;
             }
             return rc;

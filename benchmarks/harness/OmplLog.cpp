@@ -31,7 +31,10 @@ namespace ompl_scope
                 }
             };
 
-            bool startsWith(const std::string &s, const std::string &p) { return s.compare(0, p.size(), p) == 0; }
+            bool startsWith(const std::string &s, const std::string &p)
+            {
+                return s.compare(0, p.size(), p) == 0;
+            }
             bool endsWith(const std::string &s, const std::string &p)
             {
                 return s.size() >= p.size() && s.compare(s.size() - p.size(), p.size(), p) == 0;
@@ -265,12 +268,13 @@ namespace ompl_scope
         bool sqlSafeName(const std::string &name)
         {
             static const std::set<std::string> keywords = {
-                "abort", "action", "add", "all", "alter", "and", "as", "asc", "between", "by", "case",
-                "check", "column", "commit", "create", "cross", "default", "delete", "desc", "distinct",
-                "drop", "else", "end", "exists", "from", "group", "having", "in", "index", "inner", "insert",
-                "into", "is", "join", "key", "left", "like", "limit", "not", "null", "of", "offset", "on",
-                "or", "order", "outer", "primary", "references", "right", "select", "set", "table", "then",
-                "to", "transaction", "union", "unique", "update", "using", "values", "when", "where"};
+                "abort",       "action",   "add",        "all",    "alter",  "and",    "as",    "asc",     "between",
+                "by",          "case",     "check",      "column", "commit", "create", "cross", "default", "delete",
+                "desc",        "distinct", "drop",       "else",   "end",    "exists", "from",  "group",   "having",
+                "in",          "index",    "inner",      "insert", "into",   "is",     "join",  "key",     "left",
+                "like",        "limit",    "not",        "null",   "of",     "offset", "on",    "or",      "order",
+                "outer",       "primary",  "references", "right",  "select", "set",    "table", "then",    "to",
+                "transaction", "union",    "unique",     "update", "using",  "values", "when",  "where"};
             if (name.empty() || !(std::islower((unsigned char)name[0]) || name[0] == '_'))
                 return false;
             for (char c : name)

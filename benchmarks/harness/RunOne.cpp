@@ -1,11 +1,11 @@
 #include "harness/RunOne.h"
 
 #include "harness/OmplLog.h"
+#include "harness/RunOutputs.h"
 #include "ompl_scope/sim/ExplorationSetup.h"
-#include "ompl_scope/world/Observability.h"
-#include "ompl_scope/sim/RunOutputs.h"
 #include "ompl_scope/util/AtomicFile.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/Observability.h"
 
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
@@ -48,13 +48,15 @@ namespace ompl_scope
                 run["replan_ms_p95 REAL"] = num(replan.p95);
                 run["total_ms_mean REAL"] = num(total.mean);
                 for (const auto &kv : r.stage_ms)
-                    run["stage_" + sqlName(kv.first) + "_ms REAL"] = num(r.iterations ? kv.second.first / r.iterations : 0.0);
+                    run["stage_" + sqlName(kv.first) + "_ms REAL"] =
+                        num(r.iterations ? kv.second.first / r.iterations : 0.0);
                 for (const auto &kv : r.perception_ms)
                     run["perception_" + sqlName(kv.first) + "_ms REAL"] = num(r.frames ? kv.second / r.frames : 0.0);
                 run["flight_speed REAL"] = num(r.meanSpeed());
                 run["path_length REAL"] = num(r.path_length_m);
                 run["coverage_m3 REAL"] = num(r.coverage_m3);
-                run["coverage_fraction REAL"] = num(r.task_box_volume_m3 > 0 ? r.coverage_m3 / r.task_box_volume_m3 : 0.0);
+                run["coverage_fraction REAL"] =
+                    num(r.task_box_volume_m3 > 0 ? r.coverage_m3 / r.task_box_volume_m3 : 0.0);
                 run["collisions INTEGER"] = std::to_string(r.collisions);
                 run["iterations INTEGER"] = std::to_string(r.iterations);
                 run["frames INTEGER"] = std::to_string(r.frames);
@@ -92,20 +94,27 @@ namespace ompl_scope
 
             void writeExtras(const std::string &dir, const ExplorationResult &r, const Simulator &sim)
             {
-                writeFileAtomically((std::filesystem::path(dir) / "planning_ms.csv").string(), [&](std::ostream &o) {
-                    o << "iteration,planning_ms,total_ms\n";
-                    for (std::size_t i = 0; i < r.planning_ms.size(); ++i)
-                        o << i << ',' << num(r.planning_ms[i]) << ',' << (i < r.total_ms.size() ? num(r.total_ms[i]) : "") << "\n";
-                });
+                writeFileAtomically((std::filesystem::path(dir) / "planning_ms.csv").string(),
+                                    [&](std::ostream &o)
+                                    {
+                                        o << "iteration,planning_ms,total_ms\n";
+                                        for (std::size_t i = 0; i < r.planning_ms.size(); ++i)
+                                            o << i << ',' << num(r.planning_ms[i]) << ','
+                                              << (i < r.total_ms.size() ? num(r.total_ms[i]) : "") << "\n";
+                                    });
                 const GridGeometry &g = sim.map().geometry();
                 const Box3 &tb = sim.problem().task_box;
-                writeFileAtomically((std::filesystem::path(dir) / "map_meta.json").string(), [&](std::ostream &o) {
-                    o << "{\"origin\": [" << num(g.origin.x()) << ", " << num(g.origin.y()) << ", " << num(g.origin.z())
-                      << "], \"resolution\": " << num(g.res) << ", \"dims\": [" << g.dims.x() << ", " << g.dims.y()
-                      << ", " << g.dims.z() << "], \"task_box\": {\"min\": [" << num(tb.min.x()) << ", "
-                      << num(tb.min.y()) << ", " << num(tb.min.z()) << "], \"max\": [" << num(tb.max.x()) << ", "
-                      << num(tb.max.y()) << ", " << num(tb.max.z()) << "]}}\n";
-                });
+                writeFileAtomically((std::filesystem::path(dir) / "map_meta.json").string(),
+                                    [&](std::ostream &o)
+                                    {
+                                        o << "{\"origin\": [" << num(g.origin.x()) << ", " << num(g.origin.y()) << ", "
+                                          << num(g.origin.z()) << "], \"resolution\": " << num(g.res) << ", \"dims\": ["
+                                          << g.dims.x() << ", " << g.dims.y() << ", " << g.dims.z()
+                                          << "], \"task_box\": {\"min\": [" << num(tb.min.x()) << ", "
+                                          << num(tb.min.y()) << ", " << num(tb.min.z()) << "], \"max\": ["
+                                          << num(tb.max.x()) << ", " << num(tb.max.y()) << ", " << num(tb.max.z())
+                                          << "]}}\n";
+                                    });
             }
         }  // namespace
 
@@ -146,15 +155,17 @@ namespace ompl_scope
                 b.addExperimentParameter("observable_volume", "REAL", num(obs.observable_m3));
             }
             std::filesystem::create_directories(job.dir);
-            b.setPostRunEvent([&](const ompl::base::PlannerPtr &p, ompl::tools::Benchmark::RunProperties &run) {
-                auto *ep = dynamic_cast<ExplorationPlanner *>(p.get());
-                if (ep == nullptr)
-                    return;
-                addProperties(run, job, ep->lastResult());
-                RunInfo info{setup.problem().name, job.planner.label, job.seed, job.deterministic};
-                writeRunOutputs(job.dir, info, ep->lastResult(), setup.simulator(), *ep);
-                writeExtras(job.dir, ep->lastResult(), setup.simulator());
-            });
+            b.setPostRunEvent(
+                [&](const ompl::base::PlannerPtr &p, ompl::tools::Benchmark::RunProperties &run)
+                {
+                    auto *ep = dynamic_cast<ExplorationPlanner *>(p.get());
+                    if (ep == nullptr)
+                        return;
+                    addProperties(run, job, ep->lastResult());
+                    RunInfo info{setup.problem().name, job.planner.label, job.seed, job.deterministic};
+                    writeRunOutputs(job.dir, info, ep->lastResult(), setup.simulator(), *ep);
+                    writeExtras(job.dir, ep->lastResult(), setup.simulator());
+                });
 
             ompl::tools::Benchmark::Request req;
             req.maxTime = runTimeout > 0 ? runTimeout : limit * 20.0 + 300.0;
@@ -179,11 +190,17 @@ namespace ompl_scope
 
         std::vector<std::string> runOneArgs(const Job &job, const std::string &maps, double runTimeout)
         {
-            std::vector<std::string> a = {"--problem", job.problemFile, "--label", job.planner.label,
-                                          "--base", job.planner.base, "--run", std::to_string(job.run),
-                                          "--seed", std::to_string(job.seed), "--time-limit", num(job.timeLimit),
-                                          "--dir", job.dir, "--maps", maps, "--run-timeout", num(runTimeout),
-                                          "--problem-name", job.problem, "--threads", std::to_string(job.threads)};
+            std::vector<std::string> a = {"--problem",      job.problemFile,
+                                          "--label",        job.planner.label,
+                                          "--base",         job.planner.base,
+                                          "--run",          std::to_string(job.run),
+                                          "--seed",         std::to_string(job.seed),
+                                          "--time-limit",   num(job.timeLimit),
+                                          "--dir",          job.dir,
+                                          "--maps",         maps,
+                                          "--run-timeout",  num(runTimeout),
+                                          "--problem-name", job.problem,
+                                          "--threads",      std::to_string(job.threads)};
             if (job.deterministic)
                 a.push_back("--deterministic");
             for (const auto &p : job.planner.params)
@@ -201,7 +218,8 @@ namespace ompl_scope
             for (std::size_t i = 0; i < args.size(); ++i)
             {
                 const std::string &f = args[i];
-                auto v = [&]() -> const std::string & {
+                auto v = [&]() -> const std::string &
+                {
                     if (i + 1 >= args.size())
                         throw InputError("--run-one", f, "missing value");
                     return args[++i];

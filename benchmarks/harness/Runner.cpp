@@ -2,16 +2,16 @@
 
 #include "harness/RunOne.h"
 
+#include <fcntl.h>
+#include <sys/wait.h>
+#include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
-#include <fcntl.h>
 #include <filesystem>
 #include <map>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace ompl_scope
 {
@@ -20,7 +20,10 @@ namespace ompl_scope
         namespace
         {
             volatile std::sig_atomic_t stopRequested = 0;
-            void onSignal(int) { stopRequested = 1; }
+            void onSignal(int)
+            {
+                stopRequested = 1;
+            }
 
             std::string hms(double s)
             {
@@ -68,8 +71,8 @@ namespace ompl_scope
             return std::max(1u, cores / (unsigned)std::max(1, jobs));
         }
 
-        BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone,
-                             int jobs, const std::string &maps, double runTimeout,
+        BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone, int jobs,
+                             const std::string &maps, double runTimeout,
                              const std::function<void(const Job &)> &onFinished)
         {
             BatchResult res;
@@ -88,7 +91,8 @@ namespace ompl_scope
             bool forwarded = false;
             const bool tty = isatty(2) != 0;
             std::size_t lastShown = (std::size_t)-1;
-            auto bar = [&]() {
+            auto bar = [&]()
+            {
                 const std::size_t shown = res.finished + res.failed.size() + 1000000 * running.size();
                 if (!tty && shown == lastShown)
                     return;  // into a file: one line per change, not five per second
@@ -99,7 +103,8 @@ namespace ompl_scope
                 std::string eta = "?";
                 if (here > 0)
                     eta = hms(busySeconds / here * (double)(total - done) / std::max(1, jobs));
-                std::fprintf(stderr, "%s[benchmark] %zu/%zu runs done (%zu failed), %zu running, elapsed %s, ETA %s   %s",
+                std::fprintf(stderr,
+                             "%s[benchmark] %zu/%zu runs done (%zu failed), %zu running, elapsed %s, ETA %s   %s",
                              tty ? "\r" : "", done, total, res.failed.size(), running.size(), hms(el).c_str(),
                              eta.c_str(), tty ? "" : "\n");
                 std::fflush(stderr);
@@ -130,10 +135,11 @@ namespace ompl_scope
                 if (pid > 0 && running.count(pid))
                 {
                     const Job &job = todo[running[pid].first];
-                    busySeconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - running[pid].second).count();
+                    busySeconds +=
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - running[pid].second).count();
                     running.erase(pid);
-                    const bool ok = WIFEXITED(status) && WEXITSTATUS(status) == 0 &&
-                                    std::filesystem::exists(recordPath(job.dir));
+                    const bool ok =
+                        WIFEXITED(status) && WEXITSTATUS(status) == 0 && std::filesystem::exists(recordPath(job.dir));
                     if (ok)
                     {
                         ++res.finished;
@@ -141,8 +147,8 @@ namespace ompl_scope
                     }
                     else if (!(stopRequested && WIFSIGNALED(status)))
                     {
-                        const std::string why = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status))
-                                                                    : "exit " + std::to_string(WEXITSTATUS(status));
+                        const std::string why = WIFSIGNALED(status) ? "signal " + std::to_string(WTERMSIG(status)) :
+                                                                      "exit " + std::to_string(WEXITSTATUS(status));
                         res.failed.push_back(job.problem + "/" + job.planner.label + "/" + std::to_string(job.run) +
                                              " (" + why + ", see " + job.dir + "/child.log)");
                         std::fprintf(stderr, "\n[benchmark] run failed: %s\n", res.failed.back().c_str());

@@ -32,8 +32,8 @@ namespace ompl_scope
             stop the others. onFinished(job) runs in this process after each finished run (the log
             re-assembly). SIGINT/SIGTERM: no new runs start, running ones get SIGINT, and the batch
             returns once they are gone. Progress (finished / total, failures, ETA) goes to stderr. */
-        BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone,
-                             int jobs, const std::string &maps, double runTimeout,
+        BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone, int jobs,
+                             const std::string &maps, double runTimeout,
                              const std::function<void(const Job &)> &onFinished);
     }  // namespace harness
 }  // namespace ompl_scope

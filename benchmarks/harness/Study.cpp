@@ -68,7 +68,10 @@ namespace ompl_scope
             return (std::filesystem::path(out) / "runs" / problem / label / std::to_string(run)).string();
         }
 
-        std::string recordPath(const std::string &dir) { return (std::filesystem::path(dir) / "record.log").string(); }
+        std::string recordPath(const std::string &dir)
+        {
+            return (std::filesystem::path(dir) / "record.log").string();
+        }
 
         std::vector<PlannerSpec> parsePlanners(const std::string &list)
         {

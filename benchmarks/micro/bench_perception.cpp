@@ -106,9 +106,11 @@ namespace
         FrontierManager frontier;
         std::size_t next{0};
         explicit Replay(const Flight &fl)
-          : f(fl), camera(fl.problem().sensor),
-            map(GridGeometry::fromBox(fl.problem().map_bounds, fl.problem().resolution), fl.problem().task_box),
-            mirror(map), frontier(map, camera, fl.problem().vehicle.radius)
+          : f(fl)
+          , camera(fl.problem().sensor)
+          , map(GridGeometry::fromBox(fl.problem().map_bounds, fl.problem().resolution), fl.problem().task_box)
+          , mirror(map)
+          , frontier(map, camera, fl.problem().vehicle.radius)
         {
             map.trackClearance(fl.problem().vehicle.radius);
         }
@@ -172,7 +174,10 @@ namespace
         r.mirror.apply(u);
         return u;
     }
-    [[gnu::noinline]] void frontierFrame(Replay &r, const MapUpdate &u) { r.frontier.update(u); }
+    [[gnu::noinline]] void frontierFrame(Replay &r, const MapUpdate &u)
+    {
+        r.frontier.update(u);
+    }
 
     /** Sensing of one frame of the flight. */
     void BM_FrameSensing(benchmark::State &state)
@@ -224,9 +229,10 @@ namespace
 int main(int argc, char **argv)
 {
     const char *iters = std::getenv("OMPL_SCOPE_BENCH_ITERATIONS");
-    const std::pair<const char *, void (*)(benchmark::State &)> frames[] = {
-        {"BM_FrameSensing", BM_FrameSensing}, {"BM_FrameMapping", BM_FrameMapping},
-        {"BM_FrameFrontier", BM_FrameFrontier}, {"BM_Frame", BM_Frame}};
+    const std::pair<const char *, void (*)(benchmark::State &)> frames[] = {{"BM_FrameSensing", BM_FrameSensing},
+                                                                            {"BM_FrameMapping", BM_FrameMapping},
+                                                                            {"BM_FrameFrontier", BM_FrameFrontier},
+                                                                            {"BM_Frame", BM_Frame}};
     for (const auto &f : frames)
     {
         auto *b = benchmark::RegisterBenchmark(f.first, f.second)->Unit(benchmark::kMillisecond);

@@ -21,8 +21,8 @@ namespace ompl_scope
     {
     public:
         /** \brief Checker on map and its mirror (both must outlive it). */
-        MapValidityChecker(const ompl::base::SpaceInformationPtr &si, const ExplorationMap &map,
-                           OctomapMirror &mirror, double radius = 0.2);
+        MapValidityChecker(const ompl::base::SpaceInformationPtr &si, const ExplorationMap &map, OctomapMirror &mirror,
+                           double radius = 0.2);
         ~MapValidityChecker() override;
 
         /** \brief OMPL entry point: position of s checked as isValid(p). */

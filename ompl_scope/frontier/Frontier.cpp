@@ -15,8 +15,13 @@ namespace ompl_scope
 
     FrontierManager::FrontierManager(const ExplorationMap &map, const DepthCamera &camera, double radius,
                                      const FrontierConfig &config)
-      : map_(map), camera_(camera), radius_(radius), config_(config), flag_(map.geometry().size(), 0),
-        label_(map.geometry().size(), -1), seen_(map.geometry().size(), 0)
+      : map_(map)
+      , camera_(camera)
+      , radius_(radius)
+      , config_(config)
+      , flag_(map.geometry().size(), 0)
+      , label_(map.geometry().size(), -1)
+      , seen_(map.geometry().size(), 0)
     {
     }
 
@@ -122,7 +127,8 @@ namespace ompl_scope
             return;
         // 2. Groups touched: owners of dirty cells and of frontier cells next to new frontier.
         std::unordered_set<int> groups;
-        auto ownerGroup = [&](std::size_t j) {
+        auto ownerGroup = [&](std::size_t j)
+        {
             if (label_[j] >= 0)
                 groups.insert(groupOf_[label_[j]]);
         };
@@ -336,13 +342,14 @@ namespace ompl_scope
         if (std::abs(mid - c.mean.z()) > 0.4)
             heights.push_back(mid);
         const double dphi = config_.vp_dphi_deg * M_PI / 180.0;
-        auto ring = [&](double z0) {
+        auto ring = [&](double z0)
+        {
             const double z = std::clamp(z0, mb.min.z() + clear, mb.max.z() - clear);
             for (int ri = 0; ri < config_.vp_rings; ++ri)
             {
                 const double r = config_.vp_rings > 1 ? config_.vp_r_min + (config_.vp_r_max - config_.vp_r_min) * ri /
-                                                                              (config_.vp_rings - 1)
-                                                      : config_.vp_r_min;
+                                                                               (config_.vp_rings - 1) :
+                                                        config_.vp_r_min;
                 for (double phi = 0; phi < 2 * M_PI - 1e-9; phi += dphi)
                 {
                     const Eigen::Vector3d p(c.mean.x() + r * std::cos(phi), c.mean.y() + r * std::sin(phi), z);

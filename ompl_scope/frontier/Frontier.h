@@ -127,9 +127,9 @@ namespace ompl_scope
         double radius_;
         FrontierConfig config_;
         std::vector<std::uint8_t> flag_;
-        std::vector<int> label_;  // cluster id per cell, -1 when unclustered
-        std::vector<std::uint8_t> seen_;      // cells already re-flagged in this update (all 0 between updates)
-        std::vector<std::size_t> seenList_;   // the cells seen_ marks, to clear them
+        std::vector<int> label_;             // cluster id per cell, -1 when unclustered
+        std::vector<std::uint8_t> seen_;     // cells already re-flagged in this update (all 0 between updates)
+        std::vector<std::size_t> seenList_;  // the cells seen_ marks, to clear them
         std::size_t nFrontier_{0};
         std::vector<FrontierCluster> clusters_;
         std::vector<int> removed_, added_;

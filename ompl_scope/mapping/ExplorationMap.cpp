@@ -15,8 +15,12 @@ namespace ompl_scope
     }  // namespace
 
     ExplorationMap::ExplorationMap(const GridGeometry &geom, const Box3 &task)
-      : geom_(geom), task_(task), cells_(geom.size(), (std::uint8_t)Voxel::Unknown), stamp_(geom.size(), 0),
-        caster_(geom), knownDist_(caster_.blocks(), kKnownCap)
+      : geom_(geom)
+      , task_(task)
+      , cells_(geom.size(), (std::uint8_t)Voxel::Unknown)
+      , stamp_(geom.size(), 0)
+      , caster_(geom)
+      , knownDist_(caster_.blocks(), kKnownCap)
     {
         resetBlocks();
         // A cell counts for coverage when its centre lies in the task box (boundary included):
@@ -67,7 +71,8 @@ namespace ompl_scope
                 for (int dx = -1; dx <= 1; ++dx)
                 {
                     const Cell d(dx, dy, dz);
-                    stepStencil_[stepIndex(d)] = d.isZero() ? std::vector<Cell>() : stepStencil(d, r, geom_.res, stencil_);
+                    stepStencil_[stepIndex(d)] =
+                        d.isZero() ? std::vector<Cell>() : stepStencil(d, r, geom_.res, stencil_);
                 }
         // The stencil as index steps, for cells far enough from the faces that no bounds check is needed.
         stencilIndex_.clear();
@@ -166,7 +171,9 @@ namespace ompl_scope
             const bool hit = frame.hit[r] != 0;
             // All-free blocks are jumped over: marking their cells free again would change nothing.
             caster_.traverse(
-                frame.origin, end, [&](std::size_t b) { return knownDist_[b]; }, [&](std::size_t i, const Cell &c) {
+                frame.origin, end, [&](std::size_t b) { return knownDist_[b]; },
+                [&](std::size_t i, const Cell &c)
+                {
                     if (hit && i == endIdx)
                     {
                         emit(i, c, true);
@@ -194,9 +201,11 @@ namespace ompl_scope
         const std::size_t n = frame.ends.size();
         if (!workers_ || workers_->size() <= 1)
         {
-            castRays(frame, 0, n, [this](std::size_t i, const Cell &c, bool hitEnd) {
-                apply(i, hitEnd, [&c]() -> const Cell & { return c; });
-            });
+            castRays(frame, 0, n,
+                     [this](std::size_t i, const Cell &c, bool hitEnd)
+                     {
+                         apply(i, hitEnd, [&c]() -> const Cell & { return c; });
+                     });
             return commit();
         }
         // Two passes with the same result: the rays are traversed in parallel against the map as
@@ -205,13 +214,15 @@ namespace ompl_scope
         // the parts are applied in ray order, as one thread would have. A cell several rays pass
         // is collected by each of them and applied once.
         touches_.resize(workers_->size());
-        workers_->parallelFor(n, [&](unsigned part, std::size_t r0, std::size_t r1) {
-            std::vector<std::size_t> &out = touches_[part];
-            out.clear();
-            castRays(frame, r0, r1, [&out](std::size_t i, const Cell &, bool hitEnd) {
-                out.push_back(hitEnd ? (i | kHitEndBit) : i);
-            });
-        });
+        workers_->parallelFor(n,
+                              [&](unsigned part, std::size_t r0, std::size_t r1)
+                              {
+                                  std::vector<std::size_t> &out = touches_[part];
+                                  out.clear();
+                                  castRays(frame, r0, r1,
+                                           [&out](std::size_t i, const Cell &, bool hitEnd)
+                                           { out.push_back(hitEnd ? (i | kHitEndBit) : i); });
+                              });
         for (const std::vector<std::size_t> &part : touches_)
             for (std::size_t t : part)
             {
@@ -240,7 +251,8 @@ namespace ompl_scope
     bool ExplorationMap::segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
         const std::uint8_t *cells = cells_.data();
-        return traverseCellsInGrid(geom_, a, b, [cells](std::size_t i) { return cells[i] == (std::uint8_t)Voxel::Free; });
+        return traverseCellsInGrid(geom_, a, b,
+                                   [cells](std::size_t i) { return cells[i] == (std::uint8_t)Voxel::Free; });
     }
 
     bool ExplorationMap::sphereFree(const Eigen::Vector3d &p, double r) const

@@ -1,6 +1,7 @@
 /* ompl_scope: the live exploration map: a dense unknown/free/occupied grid with per-frame change sets. */
 #pragma once
 
+#include "ompl_scope/sensing/DepthFrame.h"
 #include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/BlockDistance.h"
 #include "ompl_scope/world/BlockRaycast.h"
@@ -20,18 +21,6 @@ namespace ompl_scope
         Unknown = 0,
         Free = 1,
         Occupied = 2
-    };
-
-    /** \brief One depth frame as rays: origin and end points; hit[i] says the ray ended on a
-        surface (its end cell becomes occupied) rather than at maximum range (free up to the end). */
-    struct DepthFrame
-    {
-        /** \brief Sensor origin (world, m). */
-        Eigen::Vector3d origin{0, 0, 0};
-        /** \brief Ray end points (world, m). */
-        std::vector<Eigen::Vector3f> ends;
-        /** \brief Per ray: 1 if it hit a surface, 0 if it reached max range. */
-        std::vector<std::uint8_t> hit;
     };
 
     /** \brief What one integrate() call changed. */
@@ -61,10 +50,7 @@ namespace ompl_scope
         const CellBox &taskCells() const { return taskCells_; }
 
         /** \brief State of c; cells outside the grid read as Occupied (the map edge is a wall). */
-        Voxel state(const Cell &c) const
-        {
-            return geom_.inside(c) ? (Voxel)cells_[geom_.index(c)] : Voxel::Occupied;
-        }
+        Voxel state(const Cell &c) const { return geom_.inside(c) ? (Voxel)cells_[geom_.index(c)] : Voxel::Occupied; }
         /** \brief State by linear index (inside cells only). */
         Voxel state(std::size_t i) const { return (Voxel)cells_[i]; }
         /** \brief State of the cell holding p. */
@@ -130,11 +116,11 @@ namespace ompl_scope
         MapUpdate update_;
         MapUpdate pending_;
         double clearR_{0.0};
-        std::vector<Cell> stencil_;          // offsets a sphere at a cell centre overlaps
+        std::vector<Cell> stencil_;                      // offsets a sphere at a cell centre overlaps
         std::array<std::vector<Cell>, 27> stepStencil_;  // per lattice step: the swept cells the end spheres miss
-        std::vector<std::ptrdiff_t> stencilIndex_;  // the same offsets as linear index steps
-        CellBox stencilInner_;               // cells whose whole stencil lies in the grid
-        std::vector<std::uint16_t> clear_;   // non-free cells in each cell's stencil
+        std::vector<std::ptrdiff_t> stencilIndex_;       // the same offsets as linear index steps
+        CellBox stencilInner_;                           // cells whose whole stencil lies in the grid
+        std::vector<std::uint16_t> clear_;               // non-free cells in each cell's stencil
         void resetBlocks();
 
         // Rays skip blocks without unknown cells: casting through them would change nothing.

@@ -77,9 +77,11 @@ namespace ompl_scope
         }
         full.updateInnerOccupancy();
         full.prune();
-        writeFileAtomically(path, [&](std::ostream &os) {
-            if (!full.writeBinary(os))
-                throw std::runtime_error(path + ": OctoMap writeBinary failed");
-        });
+        writeFileAtomically(path,
+                            [&](std::ostream &os)
+                            {
+                                if (!full.writeBinary(os))
+                                    throw std::runtime_error(path + ": OctoMap writeBinary failed");
+                            });
     }
 }  // namespace ompl_scope

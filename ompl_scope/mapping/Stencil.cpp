@@ -31,7 +31,8 @@ namespace ompl_scope
 
     std::vector<Cell> stepStencil(const Cell &d, double r, double res, const std::vector<Cell> &sphere)
     {
-        const auto inSphere = [&sphere](const Cell &o) { return std::find(sphere.begin(), sphere.end(), o) != sphere.end(); };
+        const auto inSphere = [&sphere](const Cell &o)
+        { return std::find(sphere.begin(), sphere.end(), o) != sphere.end(); };
         const Eigen::Vector3d b = d.cast<double>() * res;
         std::vector<Cell> out;
         const int m = (int)std::ceil(r / res + 0.5) + 1;

@@ -22,5 +22,8 @@ namespace ompl_scope
     std::vector<Cell> stepStencil(const Cell &d, double r, double res, const std::vector<Cell> &sphere);
 
     /** \brief Index 0-26 of a lattice direction d in {-1, 0, 1}^3. */
-    inline int stepIndex(const Cell &d) { return (d.x() + 1) + 3 * (d.y() + 1) + 9 * (d.z() + 1); }
+    inline int stepIndex(const Cell &d)
+    {
+        return (d.x() + 1) + 3 * (d.y() + 1) + 9 * (d.z() + 1);
+    }
 }  // namespace ompl_scope

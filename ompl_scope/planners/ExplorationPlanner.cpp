@@ -27,7 +27,8 @@ namespace ompl_scope
         for (double x : v)
             sq += (x - s.mean) * (x - s.mean);
         s.std = std::sqrt(sq / v.size());
-        auto pct = [&](double q) {
+        auto pct = [&](double q)
+        {
             const double pos = q * (v.size() - 1);
             const std::size_t i = (std::size_t)pos;
             const double f = pos - i;

@@ -20,7 +20,8 @@ namespace ompl_scope
     public:
         virtual ~ExplorationLoop() = default;
         /** \brief One full exploration run from a fresh map; stops when ptc fires. */
-        virtual ExplorationResult run(ExplorationPlanner &planner, const ompl::base::PlannerTerminationCondition &ptc) = 0;
+        virtual ExplorationResult run(ExplorationPlanner &planner,
+                                      const ompl::base::PlannerTerminationCondition &ptc) = 0;
     };
 
     /** \brief SpaceInformation that knows the exploration loop, so that any allocator(si), such as

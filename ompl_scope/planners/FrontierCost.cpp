@@ -11,9 +11,8 @@ namespace ompl_scope
       : checker_(checker)
       , limits_(limits)
       , search_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
-                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-                    return checker.segmentFreeInGrid(a, b);
-                })
+                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+                { return checker.segmentFreeInGrid(a, b); })
     {
         // Bounded by expansions, not wall time, so that deterministic runs repeat exactly; the
         // wall budget only guards against pathological maps.

@@ -20,14 +20,13 @@ namespace ompl_scope
         /** \brief Cost model on checker with the vehicle limits. */
         FrontierCost(const MapValidityChecker &checker, const VehicleLimits &limits, std::size_t expansions = 20000);
         /** \brief Length of a known-free path a-b, or nullopt when none was found. */
-        std::optional<double> pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
-                                         Waypoints *path = nullptr);
+        std::optional<double> pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path = nullptr);
         /** \brief FUEL's cost for a known length L (v0 may be zero). */
         double cost(double L, const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
                     const Eigen::Vector3d &p1, double yaw1, double wDir) const;
         /** \brief Lower bound of cost() with L = |p1 - p0|. */
-        double lowerBound(const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
-                          const Eigen::Vector3d &p1, double yaw1, double wDir) const
+        double lowerBound(const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0, const Eigen::Vector3d &p1,
+                          double yaw1, double wDir) const
         {
             return cost((p1 - p0).norm(), p0, v0, yaw0, p1, yaw1, wDir);
         }

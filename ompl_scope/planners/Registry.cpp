@@ -1,11 +1,11 @@
 #include "ompl_scope/planners/Registry.h"
 
-#include "ompl_scope/planners/NearestFrontierPlanner.h"
-#include "ompl_scope/planners/OraclePlanner.h"
-#include "ompl_scope/planners/FaepPlanner.h"
-#include "ompl_scope/planners/FalconPlanner.h"
-#include "ompl_scope/planners/FuelPlanner.h"
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/falcon/FalconPlanner.h"
+#include "ompl_scope/planners/fuel/FaepPlanner.h"
+#include "ompl_scope/planners/fuel/FuelPlanner.h"
+#include "ompl_scope/planners/nearest_frontier/NearestFrontierPlanner.h"
+#include "ompl_scope/planners/oracle/OraclePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 #include "ompl_scope/util/Error.h"
 
 namespace ompl_scope
@@ -18,9 +18,8 @@ namespace ompl_scope
         r.add("fuel", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FuelPlanner>(si); });
         r.add("faep", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FaepPlanner>(si); });
         r.add("oracle", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<OraclePlanner>(si); });
-        r.add("nearest_frontier", [](const ompl::base::SpaceInformationPtr &si) {
-            return std::make_shared<NearestFrontierPlanner>(si);
-        });
+        r.add("nearest_frontier",
+              [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<NearestFrontierPlanner>(si); });
         return r;
     }
 
@@ -61,7 +60,8 @@ namespace ompl_scope
                 std::string known;
                 for (const auto &n : names)
                     known += (known.empty() ? "" : ", ") + n;
-                throw InputError("--param", key, "unknown parameter of " + planner.getName() + " (known: " + known + ")");
+                throw InputError("--param", key,
+                                 "unknown parameter of " + planner.getName() + " (known: " + known + ")");
             }
             bool ok = false;
             try

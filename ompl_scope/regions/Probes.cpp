@@ -85,7 +85,8 @@ namespace ompl_scope
     {
         const double d1 = cross(q1, q2, p1), d2 = cross(q1, q2, p2), d3 = cross(p1, p2, q1), d4 = cross(p1, p2, q2);
         const double eps = 1e-12;
-        if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) && ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps)))
+        if (((d1 > eps && d2 < -eps) || (d1 < -eps && d2 > eps)) &&
+            ((d3 > eps && d4 < -eps) || (d3 < -eps && d4 > eps)))
             return true;
         return (std::abs(d1) <= eps && onSegment(q1, q2, p1)) || (std::abs(d2) <= eps && onSegment(q1, q2, p2)) ||
                (std::abs(d3) <= eps && onSegment(p1, p2, q1)) || (std::abs(d4) <= eps && onSegment(p1, p2, q2));

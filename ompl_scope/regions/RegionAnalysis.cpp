@@ -105,7 +105,8 @@ namespace ompl_scope
         for (int i = 0; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
             {
-                if (box[i].x() > box[j].z() || box[j].x() > box[i].z() || box[i].y() > box[j].w() || box[j].y() > box[i].w())
+                if (box[i].x() > box[j].z() || box[j].x() > box[i].z() || box[i].y() > box[j].w() ||
+                    box[j].y() > box[i].w())
                     continue;
                 const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
                 const std::uint64_t key = ((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b;

@@ -3,8 +3,8 @@
 
 #include "ompl_scope/regions/Probes.h"
 
-#include <functional>
 #include <cstdint>
+#include <functional>
 #include <map>
 #include <unordered_map>
 #include <vector>

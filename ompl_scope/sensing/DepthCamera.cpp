@@ -12,7 +12,10 @@ namespace ompl_scope
         constexpr int kEmptyCap = 1;
 
         // Portable uniform and normal draws (std distributions differ between libraries).
-        double uniform01(std::mt19937 &g) { return (g() >> 5) * (1.0 / 134217728.0); }
+        double uniform01(std::mt19937 &g)
+        {
+            return (g() >> 5) * (1.0 / 134217728.0);
+        }
         double gaussian(std::mt19937 &g)
         {
             const double u1 = std::max(uniform01(g), 1e-12), u2 = uniform01(g);
@@ -36,8 +39,12 @@ namespace ompl_scope
     }
 
     DepthCamera::Frustum::Frustum(const DepthCamera &camera, const Eigen::Vector3d &p, double yaw)
-      : p_(p), cy_(std::cos(yaw)), sy_(std::sin(yaw)), range2_(camera.config_.range * camera.config_.range),
-        tanH_(camera.tanH_), tanV_(camera.tanV_)
+      : p_(p)
+      , cy_(std::cos(yaw))
+      , sy_(std::sin(yaw))
+      , range2_(camera.config_.range * camera.config_.range)
+      , tanH_(camera.tanH_)
+      , tanV_(camera.tanV_)
     {
     }
 
@@ -66,23 +73,26 @@ namespace ompl_scope
         const Eigen::Vector3d p = pIn;
         const std::uint8_t *occ = truth.data().data();
         casts_.resize(dirs_.size());
-        const auto castPart = [&](unsigned, std::size_t r0, std::size_t r1) {
+        const auto castPart = [&](unsigned, std::size_t r0, std::size_t r1)
+        {
             for (std::size_t r = r0; r < r1; ++r)
             {
                 const Eigen::Vector3d &dc = dirs_[r];
                 const Eigen::Vector3d d(cy * dc.x() - sy * dc.y(), sy * dc.x() + cy * dc.y(), dc.z());
                 RayCast &rc = casts_[r];
                 rc.hit = false;
-                caster_.traverse(p, p + config_.range * d, [&](std::size_t b) { return emptyDist_[b]; },
-                                 [&](std::size_t i, const Cell &c) {
-                                     if (occ[i])
-                                     {
-                                         rc.hit = true;
-                                         rc.cell = c;
-                                         return false;
-                                     }
-                                     return true;
-                                 });
+                caster_.traverse(
+                    p, p + config_.range * d, [&](std::size_t b) { return emptyDist_[b]; },
+                    [&](std::size_t i, const Cell &c)
+                    {
+                        if (occ[i])
+                        {
+                            rc.hit = true;
+                            rc.cell = c;
+                            return false;
+                        }
+                        return true;
+                    });
             }
         };
         if (workers_ && workers_->size() > 1)

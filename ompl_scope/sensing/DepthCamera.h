@@ -1,7 +1,7 @@
 /* ompl_scope: simulated depth camera: a pinhole frustum of rays cast into the voxelised truth. */
 #pragma once
 
-#include "ompl_scope/mapping/ExplorationMap.h"
+#include "ompl_scope/sensing/DepthFrame.h"
 #include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/BlockDistance.h"
 #include "ompl_scope/world/BlockRaycast.h"

@@ -16,8 +16,7 @@ namespace ompl_scope
         }
     }  // namespace
 
-    ExplorationSetup::ExplorationSetup(const Problem &problem, const SimOptions &options)
-      : SimpleSetup(makeSi(problem))
+    ExplorationSetup::ExplorationSetup(const Problem &problem, const SimOptions &options) : SimpleSetup(makeSi(problem))
     {
         auto scene = std::make_shared<Scene>(buildScene(problem));
         sim_ = std::make_shared<Simulator>(problem, scene, options);

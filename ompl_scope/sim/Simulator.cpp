@@ -103,7 +103,8 @@ namespace ompl_scope
         const std::size_t k = (std::size_t)std::max(2, options_.loiter_goals);
         if (goals.size() > k)
             goals.erase(goals.begin(), goals.end() - k);
-        return goals.size() >= k && goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
+        return goals.size() >= k &&
+               goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
     }
 
     ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
@@ -157,8 +158,8 @@ namespace ompl_scope
         int loiterStreak = 0;  // guard firings in a row without loiter_gain of coverage since the first
         double loiterStreakCoverage = 0.0;
         bool inCollision = false;
-        bool blocked = false;       // the map shows the rest of the flight invalid
-        PlanResult lastGoal;        // the goal being flown to (status Goal once there is one)
+        bool blocked = false;  // the map shows the rest of the flight invalid
+        PlanResult lastGoal;   // the goal being flown to (status Goal once there is one)
         Eigen::Vector3d prevP = problem_.start;
         StageTimer timer;
         double t = 0.0;
@@ -198,9 +199,8 @@ namespace ompl_scope
             // must stay valid on the new map, or the planner is asked at once and the path to
             // its goal re-planned (a "keep" answer cannot keep a blocked path).
             if (haveGoal && !blocked && !upd.changed.empty() && flight.remaining(t) > 0.0 &&
-                flight.blockedAfter(t, stage.escapeDistance(), [this](const Eigen::Vector3d &p) {
-                    return checker_->isFreeInGrid(p);
-                }))
+                flight.blockedAfter(t, stage.escapeDistance(),
+                                    [this](const Eigen::Vector3d &p) { return checker_->isFreeInGrid(p); }))
             {
                 blocked = true;
                 ++res.blocked_paths;
@@ -247,8 +247,17 @@ namespace ompl_scope
                 start.time = t + lead;
                 timer.clear();
                 const auto tPlan = Clock::now();
-                PlanningContext ctx{problem_, *map_, *frontier_, esdf_.get(), *checker_, blacklist_, *camera_,
-                                    pending, start, timer, std::max(0.0, flight.remaining(t + lead)),
+                PlanningContext ctx{problem_,
+                                    *map_,
+                                    *frontier_,
+                                    esdf_.get(),
+                                    *checker_,
+                                    blacklist_,
+                                    *camera_,
+                                    pending,
+                                    start,
+                                    timer,
+                                    std::max(0.0, flight.remaining(t + lead)),
                                     scene_->truth.get()};
                 PlanResult pr = planner.plan(ctx);
                 const bool wasBlocked = blocked;
@@ -363,7 +372,8 @@ namespace ompl_scope
                                     blacklist_.add(m / (double)recentGoals.size(), options_.loiter_radius);
                                     ++res.loiters;
                                     recentGoals.clear();
-                                    if (loiterStreak > 0 && map_->coverage() - loiterStreakCoverage >= options_.loiter_gain)
+                                    if (loiterStreak > 0 &&
+                                        map_->coverage() - loiterStreakCoverage >= options_.loiter_gain)
                                         loiterStreak = 0;
                                     if (loiterStreak++ == 0)
                                         loiterStreakCoverage = map_->coverage();

@@ -7,9 +7,8 @@ namespace ompl_scope
       : checker_(checker)
       , limits_(limits)
       , point_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); })
-      , segment_([&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-          return checker.segmentFreeInGrid(a, b);
-      })
+      , segment_([&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+                 { return checker.segmentFreeInGrid(a, b); })
       , search_(point_, segment_)
       , planner_(point_, segment_, std::move(si))
     {
@@ -61,7 +60,8 @@ namespace ompl_scope
         return StageResult{std::move(r.waypoints), std::move(r.trajectory), fromHint};
     }
 
-    std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built, double goalYaw)
+    std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built,
+                                                      double goalYaw)
     {
         if (built.waypoints.empty())
             return std::nullopt;

@@ -11,9 +11,8 @@ namespace ompl_scope
     {
         const GridGeometry &g = map_.geometry();
         const std::size_t last = g.index(g.cellOf(b).cwiseMax(Cell::Zero()).cwiseMin(g.dims - Cell::Ones()));
-        return traverseGrid(g, a, b, [&](std::size_t i, const Cell &) {
-            return i == last || map_.state(i) == Voxel::Free;
-        });
+        return traverseGrid(g, a, b,
+                            [&](std::size_t i, const Cell &) { return i == last || map_.state(i) == Voxel::Free; });
     }
 
     void FrontierAssignment::assign(const SkeletonGraph &graph, const FrontierCluster &c, Entry &e) const

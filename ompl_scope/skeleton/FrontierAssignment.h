@@ -33,7 +33,11 @@ namespace ompl_scope
         /** \brief Assignment on map within range (m). */
         FrontierAssignment(const ExplorationMap &map, double range) : map_(map), range_(range) {}
         /** \brief Forgets everything. */
-        void reset() { byCluster_.clear(); nodes_.clear(); }
+        void reset()
+        {
+            byCluster_.clear();
+            nodes_.clear();
+        }
         /** \brief Brings the assignment up to date after graph.update(). Returns clusters recomputed. */
         int update(const SkeletonGraph &graph, const FrontierManager &frontier);
         /** \brief Per node id (index into graph.nodes()). */

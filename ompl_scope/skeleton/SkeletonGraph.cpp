@@ -11,7 +11,10 @@ namespace ompl_scope
 {
     namespace
     {
-        int floorDiv(int a, int b) { return a >= 0 ? a / b : -((-a + b - 1) / b); }
+        int floorDiv(int a, int b)
+        {
+            return a >= 0 ? a / b : -((-a + b - 1) / b);
+        }
         constexpr double kPi = 3.14159265358979323846;
     }  // namespace
 
@@ -25,7 +28,8 @@ namespace ompl_scope
         bucket_ = std::max({config_.d_conn, config_.d_thr, 0.5});
         spacing_ = std::max(config_.gvd ? 0.5 * config_.d_thr : config_.d_thr, source_.geometry().res);
         const Eigen::Vector3d ext = d.cast<double>() * source_.geometry().res / spacing_;
-        spacingDims_ = Eigen::Vector3i((int)std::ceil(ext.x()) + 1, (int)std::ceil(ext.y()) + 1, (int)std::ceil(ext.z()) + 1);
+        spacingDims_ =
+            Eigen::Vector3i((int)std::ceil(ext.x()) + 1, (int)std::ceil(ext.y()) + 1, (int)std::ceil(ext.z()) + 1);
         spacingHead_.assign((std::size_t)spacingDims_.prod(), -1);
     }
 
@@ -47,7 +51,8 @@ namespace ompl_scope
         for (int z = std::max(0, c.z() - 1); z <= std::min(spacingDims_.z() - 1, c.z() + 1); ++z)
             for (int y = std::max(0, c.y() - 1); y <= std::min(spacingDims_.y() - 1, c.y() + 1); ++y)
                 for (int x = std::max(0, c.x() - 1); x <= std::min(spacingDims_.x() - 1, c.x() + 1); ++x)
-                    for (int id = spacingHead_[x + (std::size_t)spacingDims_.x() * (y + (std::size_t)spacingDims_.y() * z)];
+                    for (int id =
+                             spacingHead_[x + (std::size_t)spacingDims_.x() * (y + (std::size_t)spacingDims_.y() * z)];
                          id >= 0; id = spacingNext_[id])
                         if ((nodes_[id].position - p).squaredNorm() < r2)
                             return true;
@@ -69,7 +74,8 @@ namespace ompl_scope
     long SkeletonGraph::bucketKey(const Eigen::Vector3d &p) const
     {
         const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
-        const long x = (long)std::floor(q.x()) + 512, y = (long)std::floor(q.y()) + 512, z = (long)std::floor(q.z()) + 512;
+        const long x = (long)std::floor(q.x()) + 512, y = (long)std::floor(q.y()) + 512,
+                   z = (long)std::floor(q.z()) + 512;
         return (z * 1024 + y) * 1024 + x;
     }
 
@@ -116,8 +122,9 @@ namespace ompl_scope
         if (!config_.ridge_nodes && !config_.gvd)
             return false;
         // Ridge: strictly above both neighbours along an axis (horizontal ones only, unless GVD).
-        static const int axes[13][3] = {{1, 0, 0}, {0, 1, 0}, {1, 1, 0}, {1, -1, 0}, {0, 0, 1}, {1, 0, 1}, {1, 0, -1},
-                                        {0, 1, 1}, {0, 1, -1}, {1, 1, 1}, {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
+        static const int axes[13][3] = {{1, 0, 0},  {0, 1, 0},  {1, 1, 0},  {1, -1, 0}, {0, 0, 1},
+                                        {1, 0, 1},  {1, 0, -1}, {0, 1, 1},  {0, 1, -1}, {1, 1, 1},
+                                        {1, 1, -1}, {1, -1, 1}, {1, -1, -1}};
         const int nAxes = config_.gvd ? 13 : 4;
         for (int a = 0; a < nAxes; ++a)
         {
@@ -275,9 +282,10 @@ namespace ompl_scope
         }
         auto clip = [&](const CellBox &b) { return CellBox{b.min.cwiseMax(cgrid.min), b.max.cwiseMin(cgrid.max)}; };
         // Candidacy depends on the 26 neighbours: a changed block changes its neighbours' status.
-        const CellBox B = clip(CellBox{Cell(floorDiv(box.min.x(), n), floorDiv(box.min.y(), n), floorDiv(box.min.z(), n)),
-                                       Cell(box.max.x() / n, box.max.y() / n, box.max.z() / n)}
-                                   .inflated(Cell::Ones()));
+        const CellBox B =
+            clip(CellBox{Cell(floorDiv(box.min.x(), n), floorDiv(box.min.y(), n), floorDiv(box.min.z(), n)),
+                         Cell(box.max.x() / n, box.max.y() / n, box.max.z() / n)}
+                     .inflated(Cell::Ones()));
         if (B.empty())
             return;
         // Suppression reaches d_thr: candidates that a removed node suppressed may now be nodes.
@@ -290,7 +298,8 @@ namespace ompl_scope
         for (int z = V.min.z(); z <= V.max.z(); ++z)
             for (int y = V.min.y(); y <= V.max.y(); ++y)
             {
-                std::size_t k = 1 + (std::size_t)ext.x() * ((y - V.min.y() + 1) + (std::size_t)ext.y() * (z - V.min.z() + 1));
+                std::size_t k =
+                    1 + (std::size_t)ext.x() * ((y - V.min.y() + 1) + (std::size_t)ext.y() * (z - V.min.z() + 1));
                 for (int x = V.min.x(); x <= V.max.x(); ++x)
                     vals[k++] = coarseValue(Cell(x, y, z));
             }
@@ -313,7 +322,10 @@ namespace ompl_scope
                     if (isCandidate(Cell(x, y, z), vals, V))
                     {
                         const Cell r = Cell(x, y, z) - V.min + Cell::Ones();
-                        cand.emplace_back(-vals[(std::size_t)r.x() + (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())], z, y, x);
+                        cand.emplace_back(
+                            -vals[(std::size_t)r.x() +
+                                  (std::size_t)ext.x() * ((std::size_t)r.y() + (std::size_t)ext.y() * r.z())],
+                            z, y, x);
                     }
         std::sort(cand.begin(), cand.end());
         const double spacing = config_.gvd ? 0.5 * config_.d_thr : config_.d_thr;
@@ -330,7 +342,8 @@ namespace ompl_scope
         const Eigen::Vector3d lo = g.center(edgeBox.min) - half, hi = g.center(edgeBox.max) + half;
         // Slab test: does segment a-b pass through [lo, hi]? (most edges whose AABB overlaps miss it)
         const double boxLo[3] = {lo[0], lo[1], lo[2]}, boxHi[3] = {hi[0], hi[1], hi[2]};
-        auto crosses = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+        auto crosses = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+        {
             const double pa[3] = {a[0], a[1], a[2]}, pd[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]};
             double t0 = 0.0, t1 = 1.0;
             return detail::clipSlabs(boxLo, boxHi, pa, pd, t0, t1);

@@ -79,7 +79,8 @@ namespace ompl_scope
         return h;
     }
 
-    void SkeletonGraph::writeGraphML(std::ostream &out, const std::vector<int> &activated, const std::vector<int> &region) const
+    void SkeletonGraph::writeGraphML(std::ostream &out, const std::vector<int> &activated,
+                                     const std::vector<int> &region) const
     {
         out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
                "<graphml xmlns=\"http://graphml.graphdrawing.org/xmlns\">\n"

@@ -186,8 +186,7 @@ namespace ompl_scope
         return true;
     }
 
-    void BlendedPath::stateAt(double t, Eigen::Vector3d &p, Eigen::Vector3d &v, Eigen::Vector3d &acc,
-                              int &piece) const
+    void BlendedPath::stateAt(double t, Eigen::Vector3d &p, Eigen::Vector3d &v, Eigen::Vector3d &acc, int &piece) const
     {
         if (pieces_.empty() || t >= time_.back())
         {

@@ -59,8 +59,7 @@ namespace ompl_scope
         double duration() const { return time_.empty() ? 0.0 : time_.back(); }
         /** \brief State at time t of the profile: position, velocity, acceleration and the index
             of the piece (clamped to the end at rest). */
-        void stateAt(double t, Eigen::Vector3d &p, Eigen::Vector3d &v, Eigen::Vector3d &acc,
-                     int &piece) const;
+        void stateAt(double t, Eigen::Vector3d &p, Eigen::Vector3d &v, Eigen::Vector3d &acc, int &piece) const;
         /** \brief The pieces. */
         const std::vector<PathPiece> &pieces() const { return pieces_; }
         /** \brief Smallest profile speed on arc pieces (m/s); +inf when there are none. */

@@ -32,8 +32,10 @@ namespace ompl_scope
             bool operator>(const Open &o) const
             {
                 // Ties broken by larger g (deeper first) then key, for determinism and speed.
-                if (f != o.f) return f > o.f;
-                if (g != o.g) return g < o.g;
+                if (f != o.f)
+                    return f > o.f;
+                if (g != o.g)
+                    return g < o.g;
                 return k > o.k;
             }
         };
@@ -52,7 +54,8 @@ namespace ompl_scope
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
         stats_ = {};
-        auto finish = [&](std::optional<Waypoints> r) {
+        auto finish = [&](std::optional<Waypoints> r)
+        {
             stats_.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
             return r;
         };

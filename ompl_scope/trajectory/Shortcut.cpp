@@ -15,8 +15,7 @@ namespace ompl_scope
         class SeededSimplifier : public og::PathSimplifier
         {
         public:
-            SeededSimplifier(const ompl::base::SpaceInformationPtr &si, std::uint32_t seed)
-              : og::PathSimplifier(si)
+            SeededSimplifier(const ompl::base::SpaceInformationPtr &si, std::uint32_t seed) : og::PathSimplifier(si)
             {
                 rng_.setLocalSeed(seed);
             }

@@ -48,8 +48,8 @@ namespace ompl_scope
                 return 0.0;
             // A segment touching a path end is free on that side: it may be used entirely.
             const double fin = i == 1 ? 1.0 : 0.5, fout = i + 2 == q.size() ? 1.0 : 0.5;
-            return std::min({fin * (q[i] - q[i - 1]).norm(), fout * (q[i + 1] - q[i]).norm(),
-                             pp.max_blend_length, R * std::tan(0.5 * th)});
+            return std::min({fin * (q[i] - q[i - 1]).norm(), fout * (q[i + 1] - q[i]).norm(), pp.max_blend_length,
+                             R * std::tan(0.5 * th)});
         }
 
         bool blendValid(const Waypoints &q, std::size_t i, double l) const
@@ -98,7 +98,8 @@ namespace ompl_scope
                     if (!self.segmentValid_(q2[i - 1], q2[i]) || !self.segmentValid_(q2[i], q2[i + 1]))
                         continue;
                     const double l2 = fitBlend(q2, i, maxBlend(q2, i));
-                    const double lp = i > 1 && L[i - 1] > 0 ? fitBlend(q2, i - 1, std::min(L[i - 1], maxBlend(q2, i - 1))) : 0.0;
+                    const double lp =
+                        i > 1 && L[i - 1] > 0 ? fitBlend(q2, i - 1, std::min(L[i - 1], maxBlend(q2, i - 1))) : 0.0;
                     if (l2 < 0.5 * l0 || (L[i - 1] > 0 && lp < 0.5 * L[i - 1]))
                         continue;
                     q = q2, L[i] = l2, L[i - 1] = lp, moved = true;
@@ -158,18 +159,20 @@ namespace ompl_scope
         }
     };
 
-    std::optional<Trajectory> TimeParameterization::compute(const Waypoints &waypoints,
-                                                            const Eigen::Vector3d &v0, double yaw0,
-                                                            double yawGoal)
+    std::optional<Trajectory> TimeParameterization::compute(const Waypoints &waypoints, const Eigen::Vector3d &v0,
+                                                            double yaw0, double yawGoal)
     {
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
         stats_ = {};
         if (waypoints.empty())
             return std::nullopt;
-        Impl im{*this, {limits_.v_max * params_.vel_margin, limits_.a_max * params_.acc_margin,
-                        limits_.a_max * params_.acc_margin * params_.normal_fraction, params_.ds},
-                {}, {}, 0};
+        Impl im{*this,
+                {limits_.v_max * params_.vel_margin, limits_.a_max * params_.acc_margin,
+                 limits_.a_max * params_.acc_margin * params_.normal_fraction, params_.ds},
+                {},
+                {},
+                0};
         Waypoints q{waypoints.front()};
         for (const Eigen::Vector3d &w : waypoints)
             if ((w - q.back()).norm() > 1e-6)
@@ -186,7 +189,8 @@ namespace ompl_scope
         else
         {
             const Eigen::Vector3d u0 = v0 / speed;
-            const double th0 = q.size() > 1 ? std::acos(std::clamp(u0.dot((q[1] - q[0]).normalized()), -1.0, 1.0)) : M_PI;
+            const double th0 =
+                q.size() > 1 ? std::acos(std::clamp(u0.dot((q[1] - q[0]).normalized()), -1.0, 1.0)) : M_PI;
             if (th0 < 1e-6)
             {
                 stats_.start = Start::aligned;

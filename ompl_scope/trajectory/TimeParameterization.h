@@ -42,11 +42,11 @@ namespace ompl_scope
         /** \brief How the initial velocity was joined to the path. */
         enum class Start
         {
-            at_rest,         ///< |v0| ~ 0
-            aligned,         ///< v0 along the first segment
-            blend,           ///< arc from v0 into the path
-            brake,           ///< straight brake along v0, stop, then the path
-            brake_and_return ///< as brake, but back to w0 first (stop point -> w1 invalid)
+            at_rest,          ///< |v0| ~ 0
+            aligned,          ///< v0 along the first segment
+            blend,            ///< arc from v0 into the path
+            brake,            ///< straight brake along v0, stop, then the path
+            brake_and_return  ///< as brake, but back to w0 first (stop point -> w1 invalid)
         };
         /** \brief Start mode used. */
         Start start{Start::at_rest};
@@ -83,8 +83,8 @@ namespace ompl_scope
             point) from velocity v0 and yaw yaw0 to rest at waypoints.back() with yawGoal; the
             waypoint segments must already be valid. nullopt when no start manoeuvre is valid
             (even braking along v0 leaves the corridor). */
-        std::optional<Trajectory> compute(const Waypoints &waypoints, const Eigen::Vector3d &v0,
-                                          double yaw0, double yawGoal);
+        std::optional<Trajectory> compute(const Waypoints &waypoints, const Eigen::Vector3d &v0, double yaw0,
+                                          double yawGoal);
         /** \brief What the last compute() did. */
         const TimeParamStats &stats() const { return stats_; }
         /** \brief Parameters. */

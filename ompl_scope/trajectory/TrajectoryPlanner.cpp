@@ -23,11 +23,16 @@ namespace ompl_scope
     {
         switch (s)
         {
-            case PlanStatus::ok: return "ok";
-            case PlanStatus::start_invalid: return "start_invalid";
-            case PlanStatus::goal_invalid: return "goal_invalid";
-            case PlanStatus::no_path: return "no_path";
-            case PlanStatus::time_param_failed: return "time_param_failed";
+            case PlanStatus::ok:
+                return "ok";
+            case PlanStatus::start_invalid:
+                return "start_invalid";
+            case PlanStatus::goal_invalid:
+                return "goal_invalid";
+            case PlanStatus::no_path:
+                return "no_path";
+            case PlanStatus::time_param_failed:
+                return "time_param_failed";
         }
         return "?";
     }
@@ -49,9 +54,8 @@ namespace ompl_scope
             const Eigen::Vector3d s0 = req.start_p;
             const double r = params_.escape_distance, step = params_.escape_check_step;
             point = [this, s0, r](const Eigen::Vector3d &p) { return (p - s0).norm() <= r || pointValid_(p); };
-            segment = [this, point, step](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-                return segmentValid_(a, b) || sampledSegmentValid(point, a, b, step);
-            };
+            segment = [this, point, step](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+            { return segmentValid_(a, b) || sampledSegmentValid(point, a, b, step); };
         }
 
         auto t0 = Clock::now();

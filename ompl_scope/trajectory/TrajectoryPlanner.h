@@ -92,8 +92,8 @@ namespace ompl_scope
         /** \brief Planner on the checks; si (validity checker and motion validator implementing
             the same checks, e.g. makeFunctionSpaceInformation) is used by PathSimplifier and
             may be null (greedy shortcut only). */
-        TrajectoryPlanner(PointValidFn pointValid, SegmentValidFn segmentValid,
-                          ompl::base::SpaceInformationPtr si, TrajectoryPlannerParams params = {})
+        TrajectoryPlanner(PointValidFn pointValid, SegmentValidFn segmentValid, ompl::base::SpaceInformationPtr si,
+                          TrajectoryPlannerParams params = {})
           : pointValid_(std::move(pointValid))
           , segmentValid_(std::move(segmentValid))
           , si_(std::move(si))

@@ -77,8 +77,7 @@ namespace ompl_scope
         return false;
     }
 
-    ob::SpaceInformationPtr makeFunctionSpaceInformation(const ob::StateSpacePtr &space,
-                                                         PointValidFn pointValid,
+    ob::SpaceInformationPtr makeFunctionSpaceInformation(const ob::StateSpacePtr &space, PointValidFn pointValid,
                                                          SegmentValidFn segmentValid)
     {
         auto si = std::make_shared<ob::SpaceInformation>(space);
@@ -88,8 +87,8 @@ namespace ompl_scope
         return si;
     }
 
-    bool sampledSegmentValid(const PointValidFn &pointValid, const Eigen::Vector3d &a,
-                             const Eigen::Vector3d &b, double step)
+    bool sampledSegmentValid(const PointValidFn &pointValid, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                             double step)
     {
         const int n = std::max(1, (int)std::ceil((b - a).norm() / step));
         for (int i = 0; i <= n; ++i)

@@ -1,10 +1,10 @@
 /* ompl_scope: validity checks as plain functions, and OMPL adapters around them. */
 #pragma once
 
-#include <Eigen/Core>
 #include <ompl/base/MotionValidator.h>
 #include <ompl/base/SpaceInformation.h>
 #include <ompl/base/StateValidityChecker.h>
+#include <Eigen/Core>
 
 #include <functional>
 
@@ -20,8 +20,7 @@ namespace ompl_scope
     Eigen::Vector3d positionOf(const ompl::base::StateSpace *space, const ompl::base::State *s);
     /** \brief Writes p into the position part of s (same spaces as positionOf); the rest of the
         state (yaw) is left as it is. */
-    void setPositionOf(const ompl::base::StateSpace *space, ompl::base::State *s,
-                       const Eigen::Vector3d &p);
+    void setPositionOf(const ompl::base::StateSpace *space, ompl::base::State *s, const Eigen::Vector3d &p);
 
     /** \brief Validity checker that asks a point function about the state's position. */
     class FunctionValidityChecker : public ompl::base::StateValidityChecker
@@ -45,8 +44,7 @@ namespace ompl_scope
     {
     public:
         /** \brief Validator calling fn; lastValid is searched in steps of resolution (m). */
-        FunctionMotionValidator(const ompl::base::SpaceInformationPtr &si, SegmentValidFn fn,
-                                double resolution = 0.05)
+        FunctionMotionValidator(const ompl::base::SpaceInformationPtr &si, SegmentValidFn fn, double resolution = 0.05)
           : ompl::base::MotionValidator(si), fn_(std::move(fn)), resolution_(resolution)
         {
         }
@@ -64,11 +62,10 @@ namespace ompl_scope
     /** \brief A SpaceInformation on space whose checker and motion validator are the functions;
         set up and ready for PathSimplifier. */
     ompl::base::SpaceInformationPtr makeFunctionSpaceInformation(const ompl::base::StateSpacePtr &space,
-                                                                 PointValidFn pointValid,
-                                                                 SegmentValidFn segmentValid);
+                                                                 PointValidFn pointValid, SegmentValidFn segmentValid);
 
     /** \brief Segment check by point checks every step metres (end points included); a generic
         helper for callers that only have a point test. */
-    bool sampledSegmentValid(const PointValidFn &pointValid, const Eigen::Vector3d &a,
-                             const Eigen::Vector3d &b, double step = 0.05);
+    bool sampledSegmentValid(const PointValidFn &pointValid, const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                             double step = 0.05);
 }  // namespace ompl_scope

@@ -62,7 +62,8 @@ namespace ompl_scope
             std::stable_sort(arcs.begin(), arcs.end(), [](const Arc &a, const Arc &b) { return a.cost < b.cost; });
             std::vector<int> succ(n, -1), pred(n, -1), root(n);
             std::iota(root.begin(), root.end(), 0);
-            auto find = [&](int v) {
+            auto find = [&](int v)
+            {
                 while (root[v] != v)
                     v = root[v] = root[root[v]];
                 return v;

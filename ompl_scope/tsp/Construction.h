@@ -16,9 +16,7 @@ namespace ompl_scope
         {
         public:
             /** \brief Generator whose stream is fixed by seed. */
-            explicit Rng(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull)
-            {
-            }
+            explicit Rng(std::uint64_t seed) : state_(seed * 0x9E3779B97F4A7C15ull + 0x632BE59BD9B4E019ull) {}
             /** \brief Next 64 random bits. */
             std::uint64_t next()
             {
@@ -28,15 +26,9 @@ namespace ompl_scope
                 return z ^ (z >> 31);
             }
             /** \brief Uniform integer in [0, bound) (bound > 0; modulo bias is negligible here). */
-            int below(int bound)
-            {
-                return (int)(next() % (std::uint64_t)bound);
-            }
+            int below(int bound) { return (int)(next() % (std::uint64_t)bound); }
             /** \brief Uniform double in [0, 1). */
-            double uniform()
-            {
-                return (double)(next() >> 11) * 0x1.0p-53;
-            }
+            double uniform() { return (double)(next() >> 11) * 0x1.0p-53; }
 
         private:
             std::uint64_t state_;

@@ -27,31 +27,19 @@ namespace ompl_scope
             static CostMatrix euclidean(const std::vector<std::array<double, 2>> &points);
 
             /** \brief Number of nodes. */
-            int size() const
-            {
-                return n_;
-            }
+            int size() const { return n_; }
 
             /** \brief Cost from i to j (no bounds check: hot path of every solver). */
-            double operator()(int i, int j) const
-            {
-                return data_[(std::size_t)i * n_ + j];
-            }
+            double operator()(int i, int j) const { return data_[(std::size_t)i * n_ + j]; }
 
             /** \brief Mutable cost from i to j. */
-            double &operator()(int i, int j)
-            {
-                return data_[(std::size_t)i * n_ + j];
-            }
+            double &operator()(int i, int j) { return data_[(std::size_t)i * n_ + j]; }
 
             /** \brief True when |c(i,j) - c(j,i)| <= tol for all i != j. */
             bool isSymmetric(double tol = 1e-9) const;
 
             /** \brief Row-major entries. */
-            const std::vector<double> &data() const
-            {
-                return data_;
-            }
+            const std::vector<double> &data() const { return data_; }
 
         private:
             int n_{0};

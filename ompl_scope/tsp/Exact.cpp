@@ -90,8 +90,7 @@ namespace ompl_scope
             return subsetDp(costs, start, std::vector<std::uint32_t>(m, 0), true);
         }
 
-        Tour exactSequentialOrdering(const CostMatrix &costs, int start,
-                                     const std::vector<std::uint32_t> &predecessors)
+        Tour exactSequentialOrdering(const CostMatrix &costs, int start, const std::vector<std::uint32_t> &predecessors)
         {
             // Re-express node-id masks in the DP's bit numbering (start removed).
             const int n = costs.size();

@@ -53,8 +53,8 @@ namespace ompl_scope
                             const double factor = 1.0 + noise * rng.uniform();
                             for (int q = lo; q <= len; ++q)
                             {
-                                const double add = c_(path[q - 1], v) +
-                                                   (q < len ? c_(v, path[q]) - c_(path[q - 1], path[q]) : 0.0);
+                                const double add =
+                                    c_(path[q - 1], v) + (q < len ? c_(v, path[q]) - c_(path[q - 1], path[q]) : 0.0);
                                 if (bestNode < 0 || add * factor < bestScore)
                                     bestNode = v, bestPos = q, bestScore = add * factor;
                             }
@@ -107,10 +107,7 @@ namespace ompl_scope
                     }
                 }
 
-                double cost(const std::vector<int> &path) const
-                {
-                    return sequenceCost(c_, path, false);
-                }
+                double cost(const std::vector<int> &path) const { return sequenceCost(c_, path, false); }
 
             private:
                 void index(const std::vector<int> &path)
@@ -169,12 +166,14 @@ namespace ompl_scope
             };
         }  // namespace
 
-        Tour heuristicSequentialOrdering(const CostMatrix &costs, int start, const std::vector<std::vector<int>> &before,
+        Tour heuristicSequentialOrdering(const CostMatrix &costs, int start,
+                                         const std::vector<std::vector<int>> &before,
                                          const std::vector<std::vector<int>> &after, const SolverOptions &options)
         {
             using Clock = std::chrono::steady_clock;
             const auto started = Clock::now();
-            auto outOfTime = [&] {
+            auto outOfTime = [&]
+            {
                 return options.timeLimit > 0.0 &&
                        std::chrono::duration<double>(Clock::now() - started).count() > options.timeLimit;
             };

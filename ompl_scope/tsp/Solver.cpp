@@ -36,7 +36,8 @@ namespace ompl_scope
             {
                 using Clock = std::chrono::steady_clock;
                 const auto started = Clock::now();
-                auto outOfTime = [&] {
+                auto outOfTime = [&]
+                {
                     return options.timeLimit > 0.0 &&
                            std::chrono::duration<double>(Clock::now() - started).count() > options.timeLimit;
                 };
@@ -80,9 +81,9 @@ namespace ompl_scope
             void checkStart(const CostMatrix &costs, int start)
             {
                 if (start < 0 || start >= std::max(costs.size(), 1))
-                    throw InputError("<api>", "start",
-                                     "expected a node in 0.." + std::to_string(costs.size() - 1) + ", got " +
-                                         std::to_string(start));
+                    throw InputError(
+                        "<api>", "start",
+                        "expected a node in 0.." + std::to_string(costs.size() - 1) + ", got " + std::to_string(start));
             }
         }  // namespace
 

@@ -101,11 +101,12 @@ namespace ompl_scope
                     const double reversal = reversalDelta(s1, len);
                     if (removed <= eps_)
                         continue;  // taking the segment out gains nothing (triangle inequality)
-                    auto attempt = [&](int x, int y, bool forward) {
+                    auto attempt = [&](int x, int y, bool forward)
+                    {
                         if (offset(s1, x) < len || offset(s1, y) < len)
                             return false;  // x or y inside the segment
-                        const double added = forward ? c_(x, s1) + c_(sL, y) - c_(x, y)
-                                                     : c_(x, sL) + c_(s1, y) - c_(x, y) + reversal;
+                        const double added =
+                            forward ? c_(x, s1) + c_(sL, y) - c_(x, y) : c_(x, sL) + c_(s1, y) - c_(x, y) + reversal;
                         if (added - removed >= -eps_)
                             return false;
                         // S A B -> A S B, with A = nx..x and B = y..p.

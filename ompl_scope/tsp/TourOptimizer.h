@@ -37,10 +37,7 @@ namespace ompl_scope
             double optimize(std::vector<int> &order, const std::vector<int> &active = {});
 
             /** \brief Out-neighbour lists (used for start tours as well). */
-            const std::vector<std::vector<int>> &outNeighbours() const
-            {
-                return out_;
-            }
+            const std::vector<std::vector<int>> &outNeighbours() const { return out_; }
 
         private:
             /** \brief Tries every move rooted at a; applies the first improving one. */
@@ -59,18 +56,9 @@ namespace ompl_scope
             double reversalDelta(int u, int len) const;
             void activate(std::initializer_list<int> nodes);
 
-            int at(int p) const
-            {
-                return order_[p >= n_ ? p - n_ : p];
-            }
-            int succ(int v) const
-            {
-                return order_[pos_[v] + 1 == n_ ? 0 : pos_[v] + 1];
-            }
-            int pred(int v) const
-            {
-                return order_[pos_[v] == 0 ? n_ - 1 : pos_[v] - 1];
-            }
+            int at(int p) const { return order_[p >= n_ ? p - n_ : p]; }
+            int succ(int v) const { return order_[pos_[v] + 1 == n_ ? 0 : pos_[v] + 1]; }
+            int pred(int v) const { return order_[pos_[v] == 0 ? n_ - 1 : pos_[v] - 1]; }
             /** \brief Number of forward steps from u to v. */
             int offset(int u, int v) const
             {

@@ -27,9 +27,7 @@ namespace ompl_scope
             class Tokens
             {
             public:
-                Tokens(std::istream &in, const std::string &source) : in_(in), source_(source)
-                {
-                }
+                Tokens(std::istream &in, const std::string &source) : in_(in), source_(source) {}
 
                 /** Next non-empty line (trimmed); false at end of input. */
                 bool line(std::string &out)
@@ -97,7 +95,8 @@ namespace ompl_scope
         {
             Tokens tokens(in, source);
             std::map<std::string, std::string> header;
-            auto need = [&](const std::string &key) -> const std::string & {
+            auto need = [&](const std::string &key) -> const std::string &
+            {
                 auto it = header.find(key);
                 if (it == header.end())
                     throw InputError(source, key, "missing (required before the data section)");
@@ -121,9 +120,9 @@ namespace ompl_scope
                     char *end = nullptr;
                     const long d = std::strtol(dim.c_str(), &end, 10);
                     if (*end != '\0' || d < 1 || d > kMaxDimension)
-                        throw InputError(source, "DIMENSION",
-                                         "expected an integer in 1.." + std::to_string(kMaxDimension) + ", got '" +
-                                             dim + "'");
+                        throw InputError(
+                            source, "DIMENSION",
+                            "expected an integer in 1.." + std::to_string(kMaxDimension) + ", got '" + dim + "'");
                     n = (int)d;
                     inst.type = need("TYPE");
                     if (inst.type != "TSP" && inst.type != "ATSP")
@@ -134,8 +133,9 @@ namespace ompl_scope
                     if (key == "NODE_COORD_SECTION")
                     {
                         if (weights != "EUC_2D" && weights != "CEIL_2D")
-                            throw InputError(source, "EDGE_WEIGHT_TYPE",
-                                             "expected EUC_2D or CEIL_2D with NODE_COORD_SECTION, got '" + weights + "'");
+                            throw InputError(
+                                source, "EDGE_WEIGHT_TYPE",
+                                "expected EUC_2D or CEIL_2D with NODE_COORD_SECTION, got '" + weights + "'");
                         std::vector<double> x(n), y(n);
                         std::vector<char> seen(n, 0);
                         for (int k = 0; k < n; ++k)
@@ -151,24 +151,30 @@ namespace ompl_scope
                         inst.costs = CostMatrix(n);
                         for (int i = 0; i < n; ++i)
                             for (int j = 0; j < n; ++j)
-                                inst.costs(i, j) = i == j ? 0.0 : roundedDistance(x[i] - x[j], y[i] - y[j], weights == "CEIL_2D");
+                                inst.costs(i, j) =
+                                    i == j ? 0.0 : roundedDistance(x[i] - x[j], y[i] - y[j], weights == "CEIL_2D");
                         haveData = true;
                     }
                     else if (key == "EDGE_WEIGHT_SECTION")
                     {
                         if (weights != "EXPLICIT")
-                            throw InputError(source, "EDGE_WEIGHT_TYPE", "expected EXPLICIT with EDGE_WEIGHT_SECTION, got '" + weights + "'");
+                            throw InputError(source, "EDGE_WEIGHT_TYPE",
+                                             "expected EXPLICIT with EDGE_WEIGHT_SECTION, got '" + weights + "'");
                         const std::string &format = need("EDGE_WEIGHT_FORMAT");
                         // Which (i, j) entries the format lists, in file order.
                         const bool full = format == "FULL_MATRIX", upper = format.rfind("UPPER_", 0) == 0,
                                    lower = format.rfind("LOWER_", 0) == 0;
                         const bool diag = format == "UPPER_DIAG_ROW" || format == "LOWER_DIAG_ROW";
                         if (!full && !((upper || lower) && (diag || format == "UPPER_ROW" || format == "LOWER_ROW")))
-                            throw InputError(source, "EDGE_WEIGHT_FORMAT",
-                                             "expected FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW, got '" + format + "'");
+                            throw InputError(
+                                source, "EDGE_WEIGHT_FORMAT",
+                                "expected FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW, got '" +
+                                    format + "'");
                         if (!full && inst.type == "ATSP")
-                            throw InputError(source, "EDGE_WEIGHT_FORMAT", "ATSP needs FULL_MATRIX, got '" + format + "'");
-                        auto entries = [&](auto &&visit) {
+                            throw InputError(source, "EDGE_WEIGHT_FORMAT",
+                                             "ATSP needs FULL_MATRIX, got '" + format + "'");
+                        auto entries = [&](auto &&visit)
+                        {
                             for (int i = 0; i < n; ++i)
                             {
                                 const int from = full ? 0 : upper ? (diag ? i : i + 1) : 0;
@@ -182,15 +188,18 @@ namespace ompl_scope
                         tokens.endRecord();
                         inst.costs = CostMatrix(n);
                         std::size_t k = 0;
-                        entries([&](int i, int j) {
-                            inst.costs(i, j) = weightsRead[k++];
-                            if (!full)
-                                inst.costs(j, i) = inst.costs(i, j);
-                        });
+                        entries(
+                            [&](int i, int j)
+                            {
+                                inst.costs(i, j) = weightsRead[k++];
+                                if (!full)
+                                    inst.costs(j, i) = inst.costs(i, j);
+                            });
                         for (int i = 0; i < n; ++i)
                             inst.costs(i, i) = 0.0;  // TSPLIB ATSP files put "infinity" there
                         if (inst.type == "TSP" && !inst.costs.isSymmetric(0.0))
-                            throw InputError(source, "EDGE_WEIGHT_SECTION", "TYPE is TSP but the matrix is not symmetric");
+                            throw InputError(source, "EDGE_WEIGHT_SECTION",
+                                             "TYPE is TSP but the matrix is not symmetric");
                         haveData = true;
                     }
                     else if (key == "DISPLAY_DATA_SECTION")
@@ -210,9 +219,10 @@ namespace ompl_scope
                 header[key] = trim(text.substr(colon + 1));
             }
             if (!haveData)
-                throw InputError(source, header.count("EDGE_WEIGHT_TYPE") && header["EDGE_WEIGHT_TYPE"] == "EXPLICIT"
-                                             ? "EDGE_WEIGHT_SECTION"
-                                             : "NODE_COORD_SECTION",
+                throw InputError(source,
+                                 header.count("EDGE_WEIGHT_TYPE") && header["EDGE_WEIGHT_TYPE"] == "EXPLICIT" ?
+                                     "EDGE_WEIGHT_SECTION" :
+                                     "NODE_COORD_SECTION",
                                  "missing");
             inst.name = header.count("NAME") ? header["NAME"] : std::string();
             return inst;

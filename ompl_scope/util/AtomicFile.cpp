@@ -1,8 +1,8 @@
 #include "ompl_scope/util/AtomicFile.h"
 
+#include <unistd.h>
 #include <cstdio>
 #include <stdexcept>
-#include <unistd.h>
 
 namespace ompl_scope
 {

@@ -33,7 +33,8 @@ namespace ompl_scope
         void block(const Eigen::Vector3i &b)
         {
             const Eigen::Vector3i lo = (b - Eigen::Vector3i::Constant(cap_ - 1)).cwiseMax(0);
-            const Eigen::Vector3i hi = (b + Eigen::Vector3i::Constant(cap_ - 1)).cwiseMin(blocks_.dims - Eigen::Vector3i::Ones());
+            const Eigen::Vector3i hi =
+                (b + Eigen::Vector3i::Constant(cap_ - 1)).cwiseMin(blocks_.dims - Eigen::Vector3i::Ones());
             for (int z = lo.z(); z <= hi.z(); ++z)
                 for (int y = lo.y(); y <= hi.y(); ++y)
                     for (int x = lo.x(); x <= hi.x(); ++x)
@@ -59,7 +60,8 @@ namespace ompl_scope
             const Eigen::Vector3i plo = (lo - Eigen::Vector3i::Constant(C)).cwiseMax(0);
             const Eigen::Vector3i phi = (hi + Eigen::Vector3i::Constant(C)).cwiseMin(top);
             const Eigen::Vector3i n = phi - plo + Eigen::Vector3i::Ones();
-            auto at = [&](int x, int y, int z) { return (std::size_t)x + (std::size_t)n.x() * (y + (std::size_t)n.y() * z); };
+            auto at = [&](int x, int y, int z)
+            { return (std::size_t)x + (std::size_t)n.x() * (y + (std::size_t)n.y() * z); };
             dx_.assign((std::size_t)n.x() * n.y() * n.z(), (std::uint8_t)C);
             for (int z = 0; z < n.z(); ++z)
                 for (int y = 0; y < n.y(); ++y)

@@ -87,14 +87,15 @@ namespace ompl_scope
                 last[i] = std::clamp(detail::floorInt((b[i] - g.origin[i]) / g.res), 0, g.dims[i] - 1);
                 r.lb[i] = last[i] / BlockGrid::kBlock;
                 r.step[i] = r.d[i] > 0 ? 1 : (r.d[i] < 0 ? -1 : 0);
-                r.cDelta[i] = r.d[i] > 0 ? g.res / r.d[i]
-                                         : (r.d[i] < 0 ? -g.res / r.d[i] : std::numeric_limits<double>::infinity());
+                r.cDelta[i] = r.d[i] > 0 ? g.res / r.d[i] :
+                                           (r.d[i] < 0 ? -g.res / r.d[i] : std::numeric_limits<double>::infinity());
             }
             const std::ptrdiff_t sx = g.dims.x(), sxy = sx * g.dims.y();
             r.cstep[0] = (std::size_t)(std::ptrdiff_t)r.step[0];
             r.cstep[1] = (std::size_t)(r.step[1] * sx);
             r.cstep[2] = (std::size_t)(r.step[2] * sxy);
-            r.lastIdx = (std::size_t)last[0] + (std::size_t)sx * (std::size_t)last[1] + (std::size_t)sxy * (std::size_t)last[2];
+            r.lastIdx =
+                (std::size_t)last[0] + (std::size_t)sx * (std::size_t)last[1] + (std::size_t)sxy * (std::size_t)last[2];
             return true;
         }
 
@@ -110,8 +111,9 @@ namespace ompl_scope
             const double bres = g_.res * BlockGrid::kBlock;
             double T[3];
             for (int i = 0; i < 3; ++i)
-                T[i] = r.step[i] == 0 ? std::numeric_limits<double>::infinity()
-                                      : (g_.origin[i] + (bc[i] + (r.step[i] > 0 ? h + 1 : -h)) * bres - r.a[i]) / r.d[i];
+                T[i] = r.step[i] == 0 ?
+                           std::numeric_limits<double>::infinity() :
+                           (g_.origin[i] + (bc[i] + (r.step[i] > 0 ? h + 1 : -h)) * bres - r.a[i]) / r.d[i];
             const int e = (T[0] < T[1]) ? (T[0] < T[2] ? 0 : 2) : (T[1] < T[2] ? 1 : 2);
             const double t = T[e];
             if (!(t > tEnter))
@@ -174,7 +176,8 @@ namespace ompl_scope
         const std::size_t bix = (std::size_t)(std::ptrdiff_t)r.step[0],
                           biy = (std::size_t)((std::ptrdiff_t)r.step[1] * (std::ptrdiff_t)bsx),
                           biz = (std::size_t)((std::ptrdiff_t)r.step[2] * (std::ptrdiff_t)bsxy);
-        const unsigned nbx = (unsigned)blocks_.dims.x(), nby = (unsigned)blocks_.dims.y(), nbz = (unsigned)blocks_.dims.z();
+        const unsigned nbx = (unsigned)blocks_.dims.x(), nby = (unsigned)blocks_.dims.y(),
+                       nbz = (unsigned)blocks_.dims.z();
         int bcx = bc[0], bcy = bc[1], bcz = bc[2];
         double btx = btMax[0], bty = btMax[1], btz = btMax[2];
         const double bdx = btDelta[0], bdy = btDelta[1], bdz = btDelta[2];
@@ -209,7 +212,8 @@ namespace ompl_scope
                 {
                     // Every block within k - 1 of this one is skippable: leave that cube at
                     // once, unless b's block lies in it.
-                    const int far = std::max({std::abs(r.lb[0] - bcx), std::abs(r.lb[1] - bcy), std::abs(r.lb[2] - bcz)});
+                    const int far =
+                        std::max({std::abs(r.lb[0] - bcx), std::abs(r.lb[1] - bcy), std::abs(r.lb[2] - bcz)});
                     const int h = std::min(k - 1, far - 1);
                     btMax[0] = btx, btMax[1] = bty, btMax[2] = btz;
                     if (h >= 1 && jump(h, r, bc, btMax, tEnter))
@@ -328,8 +332,7 @@ namespace ompl_scope
                               const Eigen::Vector3d &b, Skip &&skip, Visit &&visit)
     {
         (void)blocks;  // BlockGrid::of(g), rebuilt by the caster
-        return BlockRaycaster(g).traverse(a, b, [&](std::size_t bi) { return skip(bi) ? 1 : 0; },
-                                          std::forward<Visit>(visit));
+        return BlockRaycaster(g).traverse(
+            a, b, [&](std::size_t bi) { return skip(bi) ? 1 : 0; }, std::forward<Visit>(visit));
     }
 }  // namespace ompl_scope
-

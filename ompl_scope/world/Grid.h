@@ -74,8 +74,7 @@ namespace ompl_scope
         /** \brief True when c lies in the grid. */
         bool inside(const Cell &c) const
         {
-            return c.x() >= 0 && c.y() >= 0 && c.z() >= 0 && c.x() < dims.x() && c.y() < dims.y() &&
-                   c.z() < dims.z();
+            return c.x() >= 0 && c.y() >= 0 && c.z() >= 0 && c.x() < dims.x() && c.y() < dims.y() && c.z() < dims.z();
         }
         /** \brief Cell containing point p (may be outside the grid). */
         Cell cellOf(const Eigen::Vector3d &p) const

@@ -9,12 +9,12 @@
 
 #include <octomap/OcTree.h>
 
+#include <strings.h>
 #include <cmath>
 #include <cstring>
 #include <limits>
 #include <memory>
 #include <sstream>
-#include <strings.h>
 
 namespace ompl_scope
 {
@@ -35,7 +35,8 @@ namespace ompl_scope
         OctomapHeader readHeader(const std::string &path, const std::string &d, const std::string &firstLine)
         {
             if (d.compare(0, firstLine.size(), firstLine) != 0)
-                throw InputError(path, "line 1", "expected '" + firstLine + "' (older OctoMap formats: convert with convert_octree)");
+                throw InputError(path, "line 1",
+                                 "expected '" + firstLine + "' (older OctoMap formats: convert with convert_octree)");
             std::istringstream in(d);
             std::string token;
             std::getline(in, token);
@@ -66,12 +67,14 @@ namespace ompl_scope
 
         [[noreturn]] void truncated(const std::string &path, unsigned long long nodes)
         {
-            throw InputError(path, "data", "node stream ends after " + std::to_string(nodes) + " nodes (truncated or corrupt)");
+            throw InputError(path, "data",
+                             "node stream ends after " + std::to_string(nodes) + " nodes (truncated or corrupt)");
         }
 
         /** .bt node: two bytes, 2 bits per child (01 occupied leaf, 10 free leaf, 11 inner node,
             whose own node follows, depth first). Counts the nodes below into nodes. */
-        void walkBinary(const std::string &path, const std::string &d, std::size_t &pos, int depth, unsigned long long &nodes)
+        void walkBinary(const std::string &path, const std::string &d, std::size_t &pos, int depth,
+                        unsigned long long &nodes)
         {
             if (d.size() - pos < 2)
                 truncated(path, nodes);
@@ -90,7 +93,8 @@ namespace ompl_scope
         }
 
         /** .ot node: a float log-odds value, one byte of child bits, then each child, depth first. */
-        void walkFull(const std::string &path, const std::string &d, std::size_t &pos, int depth, unsigned long long &nodes)
+        void walkFull(const std::string &path, const std::string &d, std::size_t &pos, int depth,
+                      unsigned long long &nodes)
         {
             if (d.size() - pos < 5)
                 truncated(path, nodes);
@@ -122,8 +126,9 @@ namespace ompl_scope
                 (binary ? walkBinary : walkFull)(path, d, pos, 0, nodes);
             }
             if (nodes != h.size)
-                throw InputError(path, "size", "header declares " + std::to_string(h.size) + " nodes, the data holds " +
-                                                   std::to_string(nodes));
+                throw InputError(
+                    path, "size",
+                    "header declares " + std::to_string(h.size) + " nodes, the data holds " + std::to_string(nodes));
         }
     }  // namespace
 

@@ -127,8 +127,9 @@ namespace ompl_scope
             if (h.points < 0)
                 h.points = h.width * h.height;
             if (h.points != h.width * h.height)
-                throw InputError(path, "POINTS", "expected WIDTH * HEIGHT = " + std::to_string(h.width * h.height) +
-                                                     ", found " + std::to_string(h.points));
+                throw InputError(path, "POINTS",
+                                 "expected WIDTH * HEIGHT = " + std::to_string(h.width * h.height) + ", found " +
+                                     std::to_string(h.points));
             if (h.points == 0)
                 throw InputError(path, "POINTS", "the cloud holds no points; expected at least one");
             return h;
@@ -160,13 +161,13 @@ namespace ompl_scope
         }
         for (int a = 0; a < 3; ++a)
             if (slot[a] < 0)
-                throw InputError(path, "FIELDS", std::string("no '") + "xyz"[a] + "' field; expected float fields x y z");
+                throw InputError(path, "FIELDS",
+                                 std::string("no '") + "xyz"[a] + "' field; expected float fields x y z");
 
         std::vector<Eigen::Vector3d> pts;
         pts.reserve((std::size_t)std::min<long long>(h.points, (long long)d.size()));  // POINTS may lie
-        auto badValue = [&](const std::string &where, int a) {
-            return InputError(path, where, std::string(1, "xyz"[a]) + " is not a finite number");
-        };
+        auto badValue = [&](const std::string &where, int a)
+        { return InputError(path, where, std::string(1, "xyz"[a]) + " is not a finite number"); };
         if (h.data == "ascii")
         {
             // One point per non-empty line; only x, y, z are parsed, the rest is skipped.
@@ -176,8 +177,9 @@ namespace ompl_scope
             for (long long i = 0; i < h.points; ++i)
             {
                 if (!more)
-                    throw InputError(path, "POINTS", "expected " + std::to_string(h.points) + " points, data ends after " +
-                                                         std::to_string(i));
+                    throw InputError(
+                        path, "POINTS",
+                        "expected " + std::to_string(h.points) + " points, data ends after " + std::to_string(i));
                 const int line = sc.line();
                 Eigen::Vector3d p = Eigen::Vector3d::Zero();
                 for (long long v = 0; v < values; ++v)
@@ -204,9 +206,10 @@ namespace ompl_scope
         {
             // Divide rather than multiply: a lying POINTS must not overflow the size check.
             if ((std::size_t)h.points > (d.size() - h.dataBegin) / record)
-                throw InputError(path, "DATA", "binary data holds " + std::to_string(d.size() - h.dataBegin) +
-                                                   " bytes; expected POINTS * record size = " + std::to_string(h.points) +
-                                                   " * " + std::to_string(record));
+                throw InputError(path, "DATA",
+                                 "binary data holds " + std::to_string(d.size() - h.dataBegin) +
+                                     " bytes; expected POINTS * record size = " + std::to_string(h.points) + " * " +
+                                     std::to_string(record));
             for (long long i = 0; i < h.points; ++i)
             {
                 const char *rec = d.data() + h.dataBegin + (std::size_t)i * record;
@@ -227,8 +230,9 @@ namespace ompl_scope
             }
         }
         else if (h.data == "binary_compressed")
-            throw InputError(path, "DATA", "binary_compressed is not supported; convert the file to ascii or binary "
-                                           "(e.g. pcl_convert_pcd_ascii_binary in.pcd out.pcd 1)");
+            throw InputError(path, "DATA",
+                             "binary_compressed is not supported; convert the file to ascii or binary "
+                             "(e.g. pcl_convert_pcd_ascii_binary in.pcd out.pcd 1)");
         else
             throw InputError(path, "DATA", "expected ascii or binary, found '" + h.data + "'");
         return pts;

@@ -7,24 +7,27 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <strings.h>
 #include <Eigen/Dense>
 #include <array>
 #include <cstring>
 #include <map>
-#include <strings.h>
 
 namespace ompl_scope
 {
     namespace
     {
-        bool iequals(const std::string &a, const char *b) { return strcasecmp(a.c_str(), b) == 0; }
+        bool iequals(const std::string &a, const char *b)
+        {
+            return strcasecmp(a.c_str(), b) == 0;
+        }
 
         /** \brief Little-endian float at p, independent of the host byte order. */
         float readLeFloat(const char *p)
         {
             const auto *u = reinterpret_cast<const unsigned char *>(p);
-            const std::uint32_t bits = (std::uint32_t)u[0] | ((std::uint32_t)u[1] << 8) |
-                                       ((std::uint32_t)u[2] << 16) | ((std::uint32_t)u[3] << 24);
+            const std::uint32_t bits = (std::uint32_t)u[0] | ((std::uint32_t)u[1] << 8) | ((std::uint32_t)u[2] << 16) |
+                                       ((std::uint32_t)u[3] << 24);
             float f;
             std::memcpy(&f, &bits, 4);
             return f;
@@ -95,14 +98,16 @@ namespace ompl_scope
             VertexPool pool(mesh);
             detail::TextScanner sc(d);
             std::string tok;
-            auto expect = [&](const char *word) {
+            auto expect = [&](const char *word)
+            {
                 if (!sc.next(tok))
                     throw InputError(path, sc.where(), std::string("expected '") + word + "', found end of file");
                 if (!iequals(tok, word))
                     throw InputError(path, sc.where(), std::string("expected '") + word + "', found '" + tok + "'");
             };
             // Normals are ignored (exporters write NaN there); vertex coordinates must be finite.
-            auto number = [&](bool vertex) {
+            auto number = [&](bool vertex)
+            {
                 if (!sc.next(tok))
                     throw InputError(path, sc.where(), "expected a number, found end of file");
                 char *e = nullptr;
@@ -166,17 +171,20 @@ namespace ompl_scope
             std::string first;
             detail::TextScanner sc(d);
             if (!sc.next(first) || !iequals(first, "solid"))
-                throw InputError(path, "header", "not an STL: expected 'solid' (ASCII) or a binary STL of 84 + 50 * count bytes");
+                throw InputError(path, "header",
+                                 "not an STL: expected 'solid' (ASCII) or a binary STL of 84 + 50 * count bytes");
             mesh = parseAsciiStl(path, d);
         }
         else if (d.size() < 84)
-            throw InputError(path, "header", "file has " + std::to_string(d.size()) + " bytes, shorter than a binary STL header (84)");
+            throw InputError(path, "header",
+                             "file has " + std::to_string(d.size()) + " bytes, shorter than a binary STL header (84)");
         else
         {
             const std::size_t whole = (d.size() - 84) / 50;
             throw InputError(path, "triangle " + std::to_string(std::min<std::uint64_t>(whole, n)),
                              "binary STL declares " + std::to_string(n) + " triangles (" + std::to_string(84 + 50 * n) +
-                                 " bytes) but the file has " + std::to_string(d.size()) + " bytes (truncated or corrupt)");
+                                 " bytes) but the file has " + std::to_string(d.size()) +
+                                 " bytes (truncated or corrupt)");
         }
         if (mesh.triangles.empty())
             throw InputError(path, "triangle count", "the file holds no triangles; expected at least one");

@@ -28,8 +28,8 @@ namespace ompl_scope
                     for (int i = -m; i <= m; ++i)
                         if (i * i + j * j + k * k < lim)
                             ball.emplace_back(i, j, k);
-            static const Cell n6[6] = {Cell(1, 0, 0), Cell(-1, 0, 0), Cell(0, 1, 0),
-                                       Cell(0, -1, 0), Cell(0, 0, 1), Cell(0, 0, -1)};
+            static const Cell n6[6] = {Cell(1, 0, 0),  Cell(-1, 0, 0), Cell(0, 1, 0),
+                                       Cell(0, -1, 0), Cell(0, 0, 1),  Cell(0, 0, -1)};
             for (std::size_t idx = 0; idx < truth.data().size(); ++idx)
             {
                 if (!truth.data()[idx])
@@ -79,8 +79,7 @@ namespace ompl_scope
         return reached;
     }
 
-    double reachableFreeVolume(const TruthGrid &truth, const Box3 &box, const Eigen::Vector3d &start,
-                               double clearance)
+    double reachableFreeVolume(const TruthGrid &truth, const Box3 &box, const Eigen::Vector3d &start, double clearance)
     {
         const GridGeometry &g = truth.geometry();
         const std::vector<std::uint8_t> reached = reachableCells(truth, start, clearance);
@@ -128,10 +127,12 @@ namespace ompl_scope
             ++r.viewpoints;
             const Eigen::Vector3d p = g.center(c);
             for (const Eigen::Vector3d &d : dirs)
-                traverseGrid(g, p, p + o.range * d, [&](std::size_t idx, const Cell &) {
-                    seen[idx] = 1;
-                    return occ[idx] == 0;
-                });
+                traverseGrid(g, p, p + o.range * d,
+                             [&](std::size_t idx, const Cell &)
+                             {
+                                 seen[idx] = 1;
+                                 return occ[idx] == 0;
+                             });
         }
 
         std::size_t nOcc = 0, nFree = 0, nReach = 0, nSeen = 0;

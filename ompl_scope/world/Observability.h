@@ -16,8 +16,7 @@ namespace ompl_scope
                                              const Box3 *within = nullptr);
 
     /** \brief Free cells of truth inside box that are reachable (reachableCells) times cell volume. */
-    double reachableFreeVolume(const TruthGrid &truth, const Box3 &box, const Eigen::Vector3d &start,
-                               double clearance);
+    double reachableFreeVolume(const TruthGrid &truth, const Box3 &box, const Eigen::Vector3d &start, double clearance);
 
     /** \brief Settings of the observability sweep. */
     struct ObservabilityOptions

@@ -45,7 +45,10 @@ namespace ompl_scope
                 }
             }
 
-            static std::string join(const std::string &at, const std::string &k) { return at.empty() ? k : at + "." + k; }
+            static std::string join(const std::string &at, const std::string &k)
+            {
+                return at.empty() ? k : at + "." + k;
+            }
 
             double number(const YAML::Node &n, const std::string &key) const
             {
@@ -109,7 +112,8 @@ namespace ompl_scope
                 if ((openLo ? v <= lo : v < lo) || (openHi ? v >= hi : v > hi))
                 {
                     std::ostringstream s;
-                    s << "must be in " << (openLo ? "(" : "[") << lo << ", " << hi << (openHi ? ")" : "]") << ", got " << v;
+                    s << "must be in " << (openLo ? "(" : "[") << lo << ", " << hi << (openHi ? ")" : "]") << ", got "
+                      << v;
                     fail(join(at, k), s.str());
                 }
                 out = v;
@@ -128,9 +132,9 @@ namespace ompl_scope
             if (p.is_absolute())
                 return p.string();
             const char *env = std::getenv("OMPL_SCOPE_MAPS");
-            fs::path base = !mapsDir.empty()           ? fs::path(mapsDir)
-                            : (env != nullptr && *env) ? fs::path(env)
-                                                       : fs::path(problemPath).parent_path();
+            fs::path base = !mapsDir.empty()         ? fs::path(mapsDir) :
+                            (env != nullptr && *env) ? fs::path(env) :
+                                                       fs::path(problemPath).parent_path();
             return (base / p).lexically_normal().string();
         }
 
@@ -148,7 +152,8 @@ namespace ompl_scope
             SceneSource &s = pb.scene;
             if (bool(n["file"]) == bool(n["generator"]))
                 r.fail("scene", "give exactly one of scene.file and scene.generator");
-            auto existing = [&](const char *k) {
+            auto existing = [&](const char *k)
+            {
                 std::string path = resolve(r.text(n[k], std::string("scene.") + k), mapsDir, pb.path);
                 std::error_code ec;
                 if (!fs::is_regular_file(path, ec))
@@ -176,7 +181,8 @@ namespace ompl_scope
                 }
                 catch (const InputError &)
                 {
-                    r.fail("scene.generator", "unknown generator '" + s.generator + "' (expected office, maze, tunnel or two_floor)");
+                    r.fail("scene.generator",
+                           "unknown generator '" + s.generator + "' (expected office, maze, tunnel or two_floor)");
                 }
                 if (n["seed"])
                 {
@@ -224,8 +230,8 @@ namespace ompl_scope
         {
             throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
         }
-        r.keys(root, "", {"name", "scene", "map_bounds", "task_box", "start", "resolution", "sensor", "vehicle",
-                          "time_limit"});
+        r.keys(root, "",
+               {"name", "scene", "map_bounds", "task_box", "start", "resolution", "sensor", "vehicle", "time_limit"});
         for (const char *k : {"scene", "map_bounds", "task_box", "start", "resolution"})
             if (!root[k])
                 r.fail(k, "missing (required)");
@@ -255,8 +261,9 @@ namespace ompl_scope
 
         if (const YAML::Node s = root["sensor"])
         {
-            r.keys(s, "sensor", {"hfov_deg", "vfov_deg", "range", "rate_hz", "width", "height", "noise_sigma",
-                                 "noise_sigma_per_m", "dropout", "pose_jitter"});
+            r.keys(s, "sensor",
+                   {"hfov_deg", "vfov_deg", "range", "rate_hz", "width", "height", "noise_sigma", "noise_sigma_per_m",
+                    "dropout", "pose_jitter"});
             SensorConfig &c = pb.sensor;
             r.optional(s, "sensor", "hfov_deg", c.hfov_deg, 0, 180, true, true);
             r.optional(s, "sensor", "vfov_deg", c.vfov_deg, 0, 180, true, true);

@@ -1,8 +1,8 @@
 /* ompl_scope: building the ground-truth scene of a problem (load or generate, voxelise, FCL model,
    start-pose check). */
+#include "ompl_scope/util/Error.h"
 #include "ompl_scope/world/Loaders.h"
 #include "ompl_scope/world/Problem.h"
-#include "ompl_scope/util/Error.h"
 
 #include <octomap/OcTree.h>
 
@@ -35,7 +35,8 @@ namespace ompl_scope
             {
                 if (!tree.isNodeOccupied(*it))
                     continue;
-                const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ()), half = Eigen::Vector3d::Constant(it.getSize() / 2);
+                const Eigen::Vector3d c(it.getX(), it.getY(), it.getZ()),
+                    half = Eigen::Vector3d::Constant(it.getSize() / 2);
                 const Eigen::Vector3d lo = (c - half).cwiseMax(clip.min), hi = (c + half).cwiseMin(clip.max);
                 if ((hi.array() < lo.array()).any())
                     continue;
@@ -58,9 +59,11 @@ namespace ompl_scope
                    Eigen::Vector3d::Constant(-std::numeric_limits<double>::infinity())};
             for (int k = 0; k < 8; ++k)
             {
-                const Eigen::Vector3d w((k & 1) ? world.max.x() : world.min.x(), (k & 2) ? world.max.y() : world.min.y(),
+                const Eigen::Vector3d w((k & 1) ? world.max.x() : world.min.x(),
+                                        (k & 2) ? world.max.y() : world.min.y(),
                                         (k & 4) ? world.max.z() : world.min.z());
-                const Eigen::Vector3d m = (tf.T_m_w.topLeftCorner<3, 3>() * w + tf.T_m_w.topRightCorner<3, 1>()) / tf.scale;
+                const Eigen::Vector3d m =
+                    (tf.T_m_w.topLeftCorner<3, 3>() * w + tf.T_m_w.topRightCorner<3, 1>()) / tf.scale;
                 b.min = b.min.cwiseMin(m);
                 b.max = b.max.cwiseMax(m);
             }
@@ -147,11 +150,13 @@ namespace ompl_scope
             }
         }
         if (truth->countOccupied() == 0)
-            throw InputError(problem.path, "scene", "the scene has no occupied cell inside map_bounds (wrong frame or bounds?)");
+            throw InputError(problem.path, "scene",
+                             "the scene has no occupied cell inside map_bounds (wrong frame or bounds?)");
         if (src.inflate > 0)
             truth->dilate(src.inflate);
         scene.truth = truth;
-        scene.fclModel = scene.mesh.triangles.empty() ? FclTruthModel::fromGrid(*truth) : FclTruthModel::fromMesh(scene.mesh);
+        scene.fclModel =
+            scene.mesh.triangles.empty() ? FclTruthModel::fromGrid(*truth) : FclTruthModel::fromMesh(scene.mesh);
 
         // A start inside an obstacle must be refused here, never flown.
         const double r = problem.vehicle.radius;

@@ -1,7 +1,7 @@
 /* ompl_scope: procedural scene generators: dispatch and shared wall/slab helpers. */
-#include "ompl_scope/world/Problem.h"
-#include "ompl_scope/world/ProceduralDetail.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/Problem.h"
+#include "ompl_scope/world/detail/ProceduralDetail.h"
 
 #include <algorithm>
 #include <cmath>
@@ -15,8 +15,8 @@ namespace ompl_scope
         {
             const Generator *findGenerator(const std::string &name)
             {
-                for (const Generator *g : {&officeGenerator(), &mazeGenerator(), &tunnelGenerator(),
-                                           &twoFloorGenerator()})
+                for (const Generator *g :
+                     {&officeGenerator(), &mazeGenerator(), &tunnelGenerator(), &twoFloorGenerator()})
                     if (name == g->name)
                         return g;
                 return nullptr;
@@ -25,8 +25,8 @@ namespace ompl_scope
             std::string boxText(const Box3 &b)
             {
                 std::ostringstream s;
-                s << "[" << b.min.x() << ", " << b.min.y() << ", " << b.min.z() << "] .. [" << b.max.x()
-                  << ", " << b.max.y() << ", " << b.max.z() << "]";
+                s << "[" << b.min.x() << ", " << b.min.y() << ", " << b.min.z() << "] .. [" << b.max.x() << ", "
+                  << b.max.y() << ", " << b.max.z() << "]";
                 return s.str();
             }
 
@@ -42,9 +42,9 @@ namespace ompl_scope
                         std::string keys;
                         for (const auto &d : p)
                             keys += (keys.empty() ? "" : ", ") + d.first;
-                        throw InputError("<api>", kv.first,
-                                         std::string("unknown key for generator ") + g.name + " (expected one of " +
-                                             keys + ")");
+                        throw InputError(
+                            "<api>", kv.first,
+                            std::string("unknown key for generator ") + g.name + " (expected one of " + keys + ")");
                     }
                     if (!std::isfinite(kv.second))
                         throw InputError("<api>", kv.first, "must be a finite number");
@@ -68,7 +68,8 @@ namespace ompl_scope
         {
             std::sort(openings.begin(), openings.end(), [](const Opening &l, const Opening &r) { return l.a < r.a; });
             // Emits one box of the wall between along-wall coordinates [u0, u1] and heights [h0, h1].
-            auto piece = [&](double u0, double u1, double h0, double h1) {
+            auto piece = [&](double u0, double u1, double h0, double h1)
+            {
                 if (u1 - u0 < 1e-9 || h1 - h0 < 1e-9)
                     return;
                 if (axis == 0)
@@ -101,7 +102,8 @@ namespace ompl_scope
                 mesh.addBox({x0, y0, z0}, {x1, y1, z1});
                 return;
             }
-            auto box = [&](double ax, double ay, double bx, double by) {
+            auto box = [&](double ax, double ay, double bx, double by)
+            {
                 if (bx - ax > 1e-9 && by - ay > 1e-9)
                     mesh.addBox({ax, ay, z0}, {bx, by, z1});
             };

@@ -1,7 +1,7 @@
 /* ompl_scope: the "maze" generator: a perfect grid maze carved by a seeded depth-first search,
    a few extra walls removed to make loops, floor and ceiling. */
-#include "ompl_scope/world/ProceduralDetail.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/detail/ProceduralDetail.h"
 
 #include <cmath>
 
@@ -15,7 +15,7 @@ namespace ompl_scope
 
             Params defaults()
             {
-                return {{"cells_x", 9.0},      {"cells_y", 9.0}, {"cell_size", 2.2},
+                return {{"cells_x", 9.0},        {"cells_y", 9.0}, {"cell_size", 2.2},
                         {"wall_thickness", 0.2}, {"height", 3.0},  {"loops", 0.1}};
             }
 
@@ -49,7 +49,8 @@ namespace ompl_scope
                 std::vector<char> wallX((size_t)nx * (ny + 1), 1), wallY((size_t)(nx + 1) * ny, 1);
                 std::vector<char> seen((size_t)nx * ny, 0);
                 const int dx[4] = {1, -1, 0, 0}, dy[4] = {0, 0, 1, -1};
-                auto removeBetween = [&](int i, int j, int d) {
+                auto removeBetween = [&](int i, int j, int d)
+                {
                     if (d == 0)
                         wallY[(size_t)j * (nx + 1) + i + 1] = 0;
                     else if (d == 1)
@@ -91,10 +92,10 @@ namespace ompl_scope
                     int a = i + dx[d], b = j + dy[d];
                     if (a < 0 || b < 0 || a >= nx || b >= ny)
                         continue;
-                    char &w = d == 0   ? wallY[(size_t)j * (nx + 1) + i + 1]
-                              : d == 1 ? wallY[(size_t)j * (nx + 1) + i]
-                              : d == 2 ? wallX[(size_t)(j + 1) * nx + i]
-                                       : wallX[(size_t)j * nx + i];
+                    char &w = d == 0 ? wallY[(size_t)j * (nx + 1) + i + 1] :
+                              d == 1 ? wallY[(size_t)j * (nx + 1) + i] :
+                              d == 2 ? wallX[(size_t)(j + 1) * nx + i] :
+                                       wallX[(size_t)j * nx + i];
                     if (w)
                     {
                         w = 0;

@@ -1,7 +1,7 @@
 /* ompl_scope: the "office" generator: two corridors along x joined by a cross corridor, rooms of
    seeded widths on both sides with doors, seeded furniture (tables, shelves), floor and ceiling. */
-#include "ompl_scope/world/ProceduralDetail.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/detail/ProceduralDetail.h"
 
 #include <algorithm>
 #include <cmath>
@@ -35,9 +35,9 @@ namespace ompl_scope
 
             Params defaults()
             {
-                return {{"size_x", 20.0},       {"size_y", 20.0},      {"height", 3.0},
+                return {{"size_x", 20.0},        {"size_y", 20.0},        {"height", 3.0},
                         {"corridor_width", 2.2}, {"wall_thickness", 0.2}, {"door_width", 1.2},
-                        {"room_min", 3.0},      {"room_max", 5.0},     {"furniture", 3.0}};
+                        {"room_min", 3.0},       {"room_max", 5.0},       {"furniture", 3.0}};
             }
 
             Box3 extent(const Params &p)
@@ -54,7 +54,8 @@ namespace ompl_scope
                 double t = param(p, "wall_thickness"), cw = param(p, "corridor_width");
                 double d = (param(p, "size_y") - t - 2 * cw) / 4;
                 if (d < 2.5)
-                    throw InputError("<api>", "size_y", "too small: four room rows of at least 2.5 m plus two corridors");
+                    throw InputError("<api>", "size_y",
+                                     "too small: four room rows of at least 2.5 m plus two corridors");
                 if ((param(p, "size_x") - t - cw) / 2 < param(p, "room_min"))
                     throw InputError("<api>", "size_x", "too small: each half must hold at least one room of room_min");
                 double hx = param(p, "size_x") / 2, hy = param(p, "size_y") / 2;
@@ -98,7 +99,8 @@ namespace ompl_scope
                             // Against the wall opposite the door, where it blocks no passage.
                             double l = rng.uniform(1.0, std::max(1.0, std::min(2.0, in.x1 - in.x0 - 0.4)));
                             double x = rng.uniform(in.x0, in.x1 - l);
-                            r = room.doorSide > 0 ? Rect{x, in.y0, x + l, in.y0 + 0.4} : Rect{x, in.y1 - 0.4, x + l, in.y1};
+                            r = room.doorSide > 0 ? Rect{x, in.y0, x + l, in.y0 + 0.4} :
+                                                    Rect{x, in.y1 - 0.4, x + l, in.y1};
                             top = std::min(1.9, h - 0.5);
                         }
                         else
@@ -151,7 +153,8 @@ namespace ompl_scope
                     std::vector<std::pair<double, double>> segs;
                 };
                 std::vector<std::pair<double, double>> full{{-xo, xo}}, halves{{-xo, -cw / 2}, {cw / 2, xo}};
-                std::vector<Band> bands{{L0, L1, +1, full}, {L2, 0.0, -1, halves}, {0.0, L4, +1, halves}, {L5, L6, -1, full}};
+                std::vector<Band> bands{
+                    {L0, L1, +1, full}, {L2, 0.0, -1, halves}, {0.0, L4, +1, halves}, {L5, L6, -1, full}};
                 std::map<double, std::vector<Opening>> doorsOnLine;  // corridor-side wall line -> doors
                 std::vector<Opening> crossDoors[2];                  // doors in the cross-corridor walls
                 std::vector<Room> rooms;
@@ -169,8 +172,8 @@ namespace ompl_scope
                             double c = rng.uniform(r.xl + m, r.xr - m);
                             double yd = band.side > 0 ? band.yhi : band.ylo;
                             doorsOnLine[yd].push_back({c - dw / 2, c + dw / 2, doorTop});
-                            r.keepout.push_back(band.side > 0 ? Rect{c - dw / 2 - 0.3, yd - 1.3, c + dw / 2 + 0.3, yd}
-                                                              : Rect{c - dw / 2 - 0.3, yd, c + dw / 2 + 0.3, yd + 1.3});
+                            r.keepout.push_back(band.side > 0 ? Rect{c - dw / 2 - 0.3, yd - 1.3, c + dw / 2 + 0.3, yd} :
+                                                                Rect{c - dw / 2 - 0.3, yd, c + dw / 2 + 0.3, yd + 1.3});
                             rooms.push_back(r);
                         }
                         // Partitions between neighbouring rooms, some with a connecting door (loops).
@@ -197,8 +200,8 @@ namespace ompl_scope
                                 double c = rng.uniform(band.ylo + ymargin, band.yhi - ymargin);
                                 crossDoors[left ? 0 : 1].push_back({c - dw / 2, c + dw / 2, doorTop});
                                 double x = left ? r.xr : r.xl;
-                                r.keepout.push_back(left ? Rect{x - 1.3, c - dw / 2 - 0.3, x, c + dw / 2 + 0.3}
-                                                         : Rect{x, c - dw / 2 - 0.3, x + 1.3, c + dw / 2 + 0.3});
+                                r.keepout.push_back(left ? Rect{x - 1.3, c - dw / 2 - 0.3, x, c + dw / 2 + 0.3} :
+                                                           Rect{x, c - dw / 2 - 0.3, x + 1.3, c + dw / 2 + 0.3});
                             }
                         }
                     }

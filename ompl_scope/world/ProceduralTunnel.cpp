@@ -1,7 +1,7 @@
 /* ompl_scope: the "tunnel" generator: arms of straight segments with seeded turns and side branches
    leave a hub at the origin; the union of their capsules is carved on a 0.1 m raster and walled. */
-#include "ompl_scope/world/ProceduralDetail.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/detail/ProceduralDetail.h"
 
 #include <Eigen/Core>
 #include <algorithm>
@@ -26,8 +26,8 @@ namespace ompl_scope
 
             Params defaults()
             {
-                return {{"size_x", 30.0},     {"size_y", 30.0},      {"width_min", 2.5},   {"width_max", 4.0},
-                        {"height", 2.5},      {"arms", 3.0},         {"segments", 3.0},    {"branch_prob", 0.5},
+                return {{"size_x", 30.0},     {"size_y", 30.0},     {"width_min", 2.5},     {"width_max", 4.0},
+                        {"height", 2.5},      {"arms", 3.0},        {"segments", 3.0},      {"branch_prob", 0.5},
                         {"segment_min", 4.0}, {"segment_max", 8.0}, {"wall_thickness", 0.3}};
             }
 
@@ -106,9 +106,12 @@ namespace ompl_scope
                 std::vector<char> freeCell((size_t)nx * ny, 0);
                 for (const Segment &s : segs)
                 {
-                    Eigen::Vector2d lo = s.a.cwiseMin(s.b).array() - s.width / 2, hi = s.a.cwiseMax(s.b).array() + s.width / 2;
-                    int i0 = std::max(0, (int)std::floor((lo.x() - ox) / kStep)), i1 = std::min(nx - 1, (int)((hi.x() - ox) / kStep));
-                    int j0 = std::max(0, (int)std::floor((lo.y() - oy) / kStep)), j1 = std::min(ny - 1, (int)((hi.y() - oy) / kStep));
+                    Eigen::Vector2d lo = s.a.cwiseMin(s.b).array() - s.width / 2,
+                                    hi = s.a.cwiseMax(s.b).array() + s.width / 2;
+                    int i0 = std::max(0, (int)std::floor((lo.x() - ox) / kStep)),
+                        i1 = std::min(nx - 1, (int)((hi.x() - ox) / kStep));
+                    int j0 = std::max(0, (int)std::floor((lo.y() - oy) / kStep)),
+                        j1 = std::min(ny - 1, (int)((hi.y() - oy) / kStep));
                     for (int j = j0; j <= j1; ++j)
                         for (int i = i0; i <= i1; ++i)
                             if (distToSegment({ox + (i + 0.5) * kStep, oy + (j + 0.5) * kStep}, s) < s.width / 2)
@@ -133,7 +136,8 @@ namespace ompl_scope
                 mesh.addBox({-sx / 2, -sy / 2, h}, {sx / 2, sy / 2, h + kSlab});
                 // Row runs of wall cells; identical runs in consecutive rows merge into one box.
                 std::map<std::pair<int, int>, int> open;  // (i0, i1) -> first row
-                auto emit = [&](const std::pair<int, int> &run, int j0, int j1) {
+                auto emit = [&](const std::pair<int, int> &run, int j0, int j1)
+                {
                     mesh.addBox({ox + run.first * kStep, oy + j0 * kStep, 0.0},
                                 {ox + (run.second + 1) * kStep, oy + (j1 + 1) * kStep, h});
                 };

@@ -1,7 +1,7 @@
 /* ompl_scope: the "two_floor" generator: two storeys with seeded room partitions, joined by a straight
    staircase along the +y wall that rises through an opening in the upper floor slab. */
-#include "ompl_scope/world/ProceduralDetail.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/world/detail/ProceduralDetail.h"
 
 #include <algorithm>
 #include <cmath>
@@ -19,9 +19,8 @@ namespace ompl_scope
 
             Params defaults()
             {
-                return {{"size_x", 16.0},      {"size_y", 12.0},     {"storey_height", 2.8},
-                        {"slab", 0.3},         {"stair_width", 1.6}, {"stair_length", 5.0},
-                        {"wall_thickness", 0.2}, {"door_width", 1.2}};
+                return {{"size_x", 16.0},     {"size_y", 12.0},      {"storey_height", 2.8},  {"slab", 0.3},
+                        {"stair_width", 1.6}, {"stair_length", 5.0}, {"wall_thickness", 0.2}, {"door_width", 1.2}};
             }
 
             Box3 extent(const Params &p)

@@ -41,9 +41,7 @@ namespace ompl_scope
         return R.transpose() * (scale * p_mesh - t);
     }
 
-    TruthGrid::TruthGrid(const GridGeometry &g) : geom_(g), occ_(g.size(), 0)
-    {
-    }
+    TruthGrid::TruthGrid(const GridGeometry &g) : geom_(g), occ_(g.size(), 0) {}
 
     std::size_t TruthGrid::countOccupied() const
     {
@@ -56,8 +54,7 @@ namespace ompl_scope
             return;
         // r rounds of 26-neighbour dilation equal one dilation by the (2r+1)^3 cube, which is
         // separable: a sliding-window "any" along x, then y, then z. O(cells) per axis.
-        const std::size_t stride[3] = {1, (std::size_t)geom_.dims.x(),
-                                       (std::size_t)geom_.dims.x() * geom_.dims.y()};
+        const std::size_t stride[3] = {1, (std::size_t)geom_.dims.x(), (std::size_t)geom_.dims.x() * geom_.dims.y()};
         std::vector<std::uint8_t> out(occ_.size());
         std::vector<int> line;
         for (int axis = 0; axis < 3; ++axis)

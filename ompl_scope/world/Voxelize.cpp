@@ -11,8 +11,8 @@ namespace ompl_scope
         /** \brief Separating-axis test (Akenine-Moeller) of a triangle, given relative to the box
             centre, against the closed box [-h, h]: 3 box normals, the triangle normal, 9 edge
             cross products. Touching counts as overlap. */
-        bool triangleOverlapsBox(const Eigen::Vector3d &v0, const Eigen::Vector3d &v1,
-                                 const Eigen::Vector3d &v2, const Eigen::Vector3d &h)
+        bool triangleOverlapsBox(const Eigen::Vector3d &v0, const Eigen::Vector3d &v1, const Eigen::Vector3d &v2,
+                                 const Eigen::Vector3d &h)
         {
             const Eigen::Vector3d e[3] = {v1 - v0, v2 - v1, v0 - v2};
             const Eigen::Vector3d *v[3] = {&v0, &v1, &v2};

@@ -46,22 +46,31 @@ namespace
         {"assign_range", "frontier samples are assigned to nodes within this distance (m)"},
         {"switch_margin", "cost cut of a candidate near the current goal (goal stability)"},
         {"min_goal_distance", "viewpoints closer than this to the vehicle are skipped (m)"},
-        {"lookahead_graph", "lookahead legs at least d_skel between the candidate nodes less the viewpoints' offsets (0: straight lines)"},
-        {"secondary_yaw", "secondary targets turn the viewpoint's yaw towards the activated nodes one hop on (0: the viewpoint's own yaw)"},
+        {"lookahead_graph",
+         "lookahead legs at least d_skel between the candidate nodes less the viewpoints' offsets (0: straight lines)"},
+        {"secondary_yaw",
+         "secondary targets turn the viewpoint's yaw towards the activated nodes one hop on (0: the viewpoint's own yaw)"},
         {"yaw_time", "C_pos at least the turn to the viewpoint's yaw at yaw_rate_max (0: the paper's C_pos)"},
-        {"viewpoint_tolerance", "a candidate's viewpoint: the quickest to reach of those with at least 1 - this of the most gain (0: the most gain)"},
-        {"sequence_length", "viewpoint sequence: score the n cheapest candidates by C_pos plus lookahead x the open path on through the others (below 2: the nearest other only)"},
-        {"last_leg_search", "with trim_route: a blocked last leg (candidate node to viewpoint) is costed and flown along the bounded A* path (0: the straight line)"},
+        {"viewpoint_tolerance",
+         "a candidate's viewpoint: the quickest to reach of those with at least 1 - this of the most gain (0: the most gain)"},
+        {"sequence_length",
+         "viewpoint sequence: score the n cheapest candidates by C_pos plus lookahead x the open path on through the others (below 2: the nearest other only)"},
+        {"last_leg_search",
+         "with trim_route: a blocked last leg (candidate node to viewpoint) is costed and flown along the bounded A* path (0: the straight line)"},
         {"use_pir", "isolation priority (0: the \"w/o PIR\" ablation)"},
         {"use_rsp", "region-sequence planner (0: greedy, \"w/o RSP\")"},
         {"use_pp", "proximal planner (0: region-sequence planner every iteration, \"w/o PP\")"},
-        {"goal_keep_radius", "keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0: only while the target cluster keeps its id)"},
+        {"goal_keep_radius",
+         "keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0: only while the target cluster keeps its id)"},
         {"graph", "skeleton, or gvd (the \"w/o SG\" ablation)"},
-        {"trim_route", "cost and fly the route without skeleton nodes the vehicle sees past, and without the detour to the candidate node"},
-        {"dither_goals", "commit on dithering: after this many goal changes within dither_radius without dither_gain of coverage, fly on to the current goal (0: off)"},
+        {"trim_route",
+         "cost and fly the route without skeleton nodes the vehicle sees past, and without the detour to the candidate node"},
+        {"dither_goals",
+         "commit on dithering: after this many goal changes within dither_radius without dither_gain of coverage, fly on to the current goal (0: off)"},
         {"dither_radius", "radius of a dithering area (m)"},
         {"dither_gain", "coverage that counts as progress over the dithering goals (m^3)"},
-        {"lookahead", "weight of the flight after the viewpoint in the proximal cost (the sequence's open path, or the leg to the nearest other candidate; 0: the paper's one-step rule)"},
+        {"lookahead",
+         "weight of the flight after the viewpoint in the proximal cost (the sequence's open path, or the leg to the nearest other candidate; 0: the paper's one-step rule)"},
         // nearest_frontier, fuel, faep
         {"w_dir", "weight of the heading change in the cost (s/rad)"},
         {"min_candidate_dist", "viewpoints closer than this to the vehicle are skipped (m)"},
@@ -106,19 +115,24 @@ namespace
         {"margin", "extra clearance over the vehicle radius on the truth (m)"},
     };
 
-    std::string cell(const std::string &s) { return s.empty() ? "-" : s; }
+    std::string cell(const std::string &s)
+    {
+        return s.empty() ? "-" : s;
+    }
 
     /** The generated block (markers excluded); missing collects parameters without a meaning. */
     std::string generateTable(std::vector<std::string> &missing)
     {
         const PlannerRegistry registry = PlannerRegistry::builtin();
-        auto si = std::make_shared<ExplorationSpaceInformation>(makeExplorationStateSpace(Box3{{-1, -1, -1}, {1, 1, 1}}));
+        auto si =
+            std::make_shared<ExplorationSpaceInformation>(makeExplorationStateSpace(Box3{{-1, -1, -1}, {1, 1, 1}}));
         std::ostringstream out;
         out << "\n";
         for (const std::string &name : registry.names())
         {
             const ompl::base::PlannerPtr planner = registry.allocate(name, si);
-            out << "#### `" << name << "`" << (planner->getName() == name ? "" : " (" + planner->getName() + ")") << "\n\n"
+            out << "#### `" << name << "`" << (planner->getName() == name ? "" : " (" + planner->getName() + ")")
+                << "\n\n"
                 << "| parameter | default | range | meaning |\n| --- | --- | --- | --- |\n";
             std::vector<std::string> params;
             planner->params().getParamNames(params);
@@ -130,8 +144,8 @@ namespace
                     it = kMeanings.find(p);
                 if (it == kMeanings.end())
                     missing.push_back(name + "." + p);
-                out << "| `" << p << "` | " << cell(gp.getValue()) << " | " << cell(gp.getRangeSuggestion())
-                    << " | " << (it == kMeanings.end() ? "?" : it->second) << " |\n";
+                out << "| `" << p << "` | " << cell(gp.getValue()) << " | " << cell(gp.getRangeSuggestion()) << " | "
+                    << (it == kMeanings.end() ? "?" : it->second) << " |\n";
             }
             out << "\n";
         }

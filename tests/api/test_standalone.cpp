@@ -79,7 +79,8 @@ TEST(Standalone, SkeletonGraphFromOctreeGivesSkeletonDistancesAndHops)
     EsdfDistanceSource source(esdf, map.geometry());
     const double radius = 0.2;
     // Edge test: the vehicle sphere fits all along the segment (the ESDF is exact at cell centres).
-    auto free = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+    auto free = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+    {
         const int n = 1 + (int)std::ceil((b - a).norm() / (0.5 * kRes));
         for (int i = 0; i <= n; ++i)
             if (esdf.distanceAt(a + (b - a) * (double)i / n) < radius)

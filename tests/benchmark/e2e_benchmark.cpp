@@ -7,14 +7,14 @@
 
 #include <gtest/gtest.h>
 
+#include <sys/wait.h>
+#include <unistd.h>
 #include <chrono>
-#include <fstream>
 #include <csignal>
 #include <filesystem>
+#include <fstream>
 #include <map>
-#include <sys/wait.h>
 #include <thread>
-#include <unistd.h>
 
 namespace fs = std::filesystem;
 using namespace ompl_scope::harness;
@@ -24,13 +24,17 @@ namespace
     const std::string kBin = std::string(OMPL_SCOPE_BINARY_DIR) + "/bin/ompl_scope_benchmark";
     const std::string kProblem = std::string(OMPL_SCOPE_SOURCE_DIR) + "/tests/data/bench_tiny.yaml";
 
-    std::string root() { return "/tmp/ompl_scope_e2e_benchmark_" + std::to_string(getpid()); }
+    std::string root()
+    {
+        return "/tmp/ompl_scope_e2e_benchmark_" + std::to_string(getpid());
+    }
 
     std::vector<std::string> study(const std::string &out, std::vector<std::string> extra = {})
     {
-        std::vector<std::string> a = {kBin, "--problems", kProblem, "--planners", "nearest_frontier,not_a_planner",
-                                      "--runs", "3", "--no-figures", "--oracle-cache", root() + "/oracle_cache",
-                                      "--out", out};
+        std::vector<std::string> a = {
+            kBin,     "--problems", kProblem,       "--planners",     "nearest_frontier,not_a_planner",
+            "--runs", "3",          "--no-figures", "--oracle-cache", root() + "/oracle_cache",
+            "--out",  out};
         a.insert(a.end(), extra.begin(), extra.end());
         return a;
     }
@@ -60,8 +64,9 @@ namespace
                     const std::string &k = kv.first;
                     const bool wall = k == "time REAL" || k == "memory REAL" || k == "coverage REAL" ||
                                       k == "sim_time REAL" || k == "sim_wall_time REAL" || k == "peak_rss REAL" ||
-                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("replan_ms_", 0) == 0 || k.rfind("total_ms_", 0) == 0 ||
-                                      k.rfind("stage_", 0) == 0 || k.rfind("perception_", 0) == 0;
+                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("replan_ms_", 0) == 0 ||
+                                      k.rfind("total_ms_", 0) == 0 || k.rfind("stage_", 0) == 0 ||
+                                      k.rfind("perception_", 0) == 0;
                     if (!wall)
                         v += k + "=" + kv.second + ";";
                 }
@@ -133,14 +138,18 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     const std::string db = root() + "/full/results.db";
     // A planner paired with itself: every difference is exactly zero over its 3 seeds.
     std::string out;
-    ASSERT_EQ(run({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nearest_frontier"}, &out), 0);
+    ASSERT_EQ(
+        run({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nearest_frontier"}, &out), 0);
     EXPECT_NE(out.find("| bench_tiny | " + db + ":nearest_frontier | 3 |"), std::string::npos) << out;
     EXPECT_NE(out.find("+0.0 ± 0.0 (3) |"), std::string::npos) << out;
     // A label that is not in the database: an error naming it, non-zero exit.
     EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + ":nearest_frontier", db + ":nope"}, out), 0);
     EXPECT_NE(out.find("no runs of planner 'nope'"), std::string::npos) << out;
     // The same runs twice in one run set (two databases of the same seeds): refused.
-    EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + "," + db + ":nearest_frontier", db + ":nearest_frontier"}, out), 0);
+    EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "paired.py", db + "," + db + ":nearest_frontier",
+                          db + ":nearest_frontier"},
+                         out),
+              0);
     EXPECT_NE(out.find("in another database"), std::string::npos) << out;
     // stops.py on a run folder: one row, with the detour columns of the goals.csv it wrote.
     const std::string runDir = root() + "/full/runs/bench_tiny/nearest_frontier/0";
@@ -202,7 +211,9 @@ TEST_F(BenchmarkE2E, InterruptedStudyResumesToTheSameRuns)
     EXPECT_EQ(deterministicRuns(out + "/bench_tiny.log").size(), finished);
     std::string o;
     ASSERT_EQ(run({"/usr/bin/python3", "/usr/bin/ompl_benchmark_statistics", out + "/bench_tiny.log", "-d",
-                   root() + "/partial.db"}, &o), 0);
+                   root() + "/partial.db"},
+                  &o),
+              0);
     EXPECT_EQ(o.find("arning"), std::string::npos) << o;
 
     ASSERT_EQ(run(study(out, {"--resume"}), &o), 0);

@@ -32,8 +32,10 @@ namespace
         ob::SpaceInformationPtr si;
         std::shared_ptr<MapValidityChecker> checker;
         World(const Box3 &b, double radius, double res = 0.1)
-          : bounds(b), map(GridGeometry::fromBox(b, res), b), mirror(map),
-            si(std::make_shared<ob::SpaceInformation>(makeExplorationStateSpace(b)))
+          : bounds(b)
+          , map(GridGeometry::fromBox(b, res), b)
+          , mirror(map)
+          , si(std::make_shared<ob::SpaceInformation>(makeExplorationStateSpace(b)))
         {
             checker = std::make_shared<MapValidityChecker>(si, map, mirror, radius);
             si->setStateValidityChecker(checker);
@@ -72,8 +74,8 @@ TEST(MapValidityChecker, SphereNextToAnOccupiedVoxel)
     const double r = w.checker->radius();
     EXPECT_EQ(r, 0.2);
     EXPECT_EQ(w.checker->resolution(), 0.1);
-    for (const Eigen::Vector3d dir : {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0),
-                                      Eigen::Vector3d(0, 0, -1)})
+    for (const Eigen::Vector3d dir :
+         {Eigen::Vector3d(1, 0, 0), Eigen::Vector3d(-1, 0, 0), Eigen::Vector3d(0, 1, 0), Eigen::Vector3d(0, 0, -1)})
     {
         const Eigen::Vector3d face = Eigen::Vector3d(2.05, 2.05, 1.05) + 0.05 * dir;
         for (double d : {0.0, 0.05, 0.1, 0.15, 0.19})
@@ -145,8 +147,8 @@ TEST(MapValidityChecker, FclAgreesWithTheGridOnAnUnalignedOrigin)
     }
     if (disagree)
         FAIL() << "BUG (lead): with a map origin that is not a multiple of the resolution the OctoMap mirror's "
-                        "voxels are offset from the dense cells, so FCL rejects "
-                     << disagree << " of 6 states 0.22 m from an occupied cell (radius 0.2)";
+                  "voxels are offset from the dense cells, so FCL rejects "
+               << disagree << " of 6 states 0.22 m from an occupied cell (radius 0.2)";
 }
 
 TEST(MapValidityChecker, UnknownAndOutsideAreInvalid)
@@ -274,13 +276,14 @@ TEST(MapValidityChecker, SegmentFreeInGridAgreesWithSegmentValid)
     {
         const Eigen::Vector3d a(1.05, 1.85, 1.05), b(1.45, 2.25, 1.55);
         if (w.checker->segmentFreeInGrid(a, b) && !w.checker->segmentValid(a, b))
-            centreBug += "; unsafe: (1.05 1.85 1.05) -> (1.45 2.25 1.55) accepted by segmentFreeInGrid, rejected by "
-                         "segmentValid";
+            centreBug +=
+                "; unsafe: (1.05 1.85 1.05) -> (1.45 2.25 1.55) accepted by segmentFreeInGrid, rejected by "
+                "segmentValid";
     }
     if (!centreBug.empty())
         FAIL() << "BUG (lead): segmentFreeInGrid with cell-centre ends checks the centres of the cells the "
-                        "sample points fall in, up to half a cell off the segment: "
-                     << centreBug;
+                  "sample points fall in, up to half a cell off the segment: "
+               << centreBug;
 }
 
 TEST(MapValidityChecker, SearchStartEscapesAnInvalidStartWithinTheEscapeDistance)
@@ -365,7 +368,8 @@ TEST(MapValidityChecker, DiagonalLatticeStepChecksTheCellsBetweenTheCentres)
         // The same capsule sampled densely agrees: it does touch the cell.
         bool touched = false;
         for (int i = 0; i <= 1000; ++i)
-            touched = touched || !w.map.sphereFree(g.center(c) + (g.center(Cell(c + d)) - g.center(c)) * (i / 1000.0), r);
+            touched =
+                touched || !w.map.sphereFree(g.center(c) + (g.center(Cell(c + d)) - g.center(c)) * (i / 1000.0), r);
         EXPECT_TRUE(touched);
     }
 }

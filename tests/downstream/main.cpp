@@ -31,9 +31,9 @@ int main(int argc, char **argv)
     setup.setPlannerByName("scope");
     const ompl::base::PlannerStatus status = setup.solve(600.0);
     const ompl_scope::ExplorationResult &r = setup.explorationPlanner()->lastResult();
-    std::cout << "scope: status " << status.asString() << ", terminated_by " << r.terminated_by
-              << ", coverage " << r.coverage_m3 << " of " << r.task_box_volume_m3 << " m^3, path length "
-              << r.path_length_m << " m, time " << r.exploration_time_s << " s, collisions " << r.collisions << std::endl;
+    std::cout << "scope: status " << status.asString() << ", terminated_by " << r.terminated_by << ", coverage "
+              << r.coverage_m3 << " of " << r.task_box_volume_m3 << " m^3, path length " << r.path_length_m
+              << " m, time " << r.exploration_time_s << " s, collisions " << r.collisions << std::endl;
 
     // (b) Benchmark: planners are allocated by name on the setup's SpaceInformation.
     const ompl_scope::PlannerRegistry registry = ompl_scope::PlannerRegistry::builtin();
@@ -43,7 +43,7 @@ int main(int argc, char **argv)
     ompl::tools::Benchmark::Request request(600.0, 8192.0, 1);
     request.displayProgress = false;
     request.saveConsoleOutput = false;  // otherwise Benchmark writes <host>_<date>.console into the cwd
-    request.simplify = false;  // the flown path is the result; do not rewrite it
+    request.simplify = false;           // the flown path is the result; do not rewrite it
     benchmark.benchmark(request);
     if (!benchmark.saveResultsToFile(log.c_str()))
         return 1;

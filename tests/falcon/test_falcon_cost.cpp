@@ -1,5 +1,5 @@
 /* Unit tests of planners/FalconCost: FALCON's path-time cost against hand-computed values. */
-#include "ompl_scope/planners/FalconCost.h"
+#include "ompl_scope/planners/falcon/FalconCost.h"
 
 #include <gtest/gtest.h>
 

@@ -1,6 +1,6 @@
 /* Unit tests of planners/FalconTour: FALCON's coverage-path matrix and tour on a hand-made scene. */
 #include "ompl_scope/collision/StateSpace.h"
-#include "ompl_scope/planners/FalconTour.h"
+#include "ompl_scope/planners/falcon/FalconTour.h"
 
 #include <gtest/gtest.h>
 #include <ompl/base/SpaceInformation.h>
@@ -110,8 +110,8 @@ TEST(FalconTour, LocalOrderVisitsNextZoneFrontiersBeforeTheNextCpZone)
     ASSERT_EQ(fr[0].zone, c1);
     ASSERT_EQ(fr[2].zone, c2);
     const std::vector<int> active{c1, c2, c3};
-    const FalconCoveragePath cp =
-        falconCoveragePath(falconCoverageMatrix(zones, paths, st, active, FalconTourConfig()), active, tsp::SolverOptions());
+    const FalconCoveragePath cp = falconCoveragePath(falconCoverageMatrix(zones, paths, st, active, FalconTourConfig()),
+                                                     active, tsp::SolverOptions());
     ASSERT_EQ(cp.zones, active);
     int next = -2;
     std::size_t n = 0;

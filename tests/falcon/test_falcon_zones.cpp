@@ -1,5 +1,5 @@
 /* Unit tests of planners/FalconZones: decomposition and connectivity graph on a hand-made grid. */
-#include "ompl_scope/planners/FalconZones.h"
+#include "ompl_scope/planners/falcon/FalconZones.h"
 
 #include <gtest/gtest.h>
 

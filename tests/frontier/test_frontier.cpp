@@ -61,7 +61,8 @@ namespace
         const GridGeometry &g = m.geometry();
         if (!g.inside(c) || m.state(c) != Voxel::Free || !m.taskBox().contains(g.center(c)))
             return false;
-        for (const Cell &d : {Cell(1, 0, 0), Cell(-1, 0, 0), Cell(0, 1, 0), Cell(0, -1, 0), Cell(0, 0, 1), Cell(0, 0, -1)})
+        for (const Cell &d :
+             {Cell(1, 0, 0), Cell(-1, 0, 0), Cell(0, 1, 0), Cell(0, -1, 0), Cell(0, 0, 1), Cell(0, 0, -1)})
             if (g.inside(c + d) && m.state(Cell(c + d)) == Voxel::Unknown)
                 return true;
         return false;
@@ -170,14 +171,17 @@ namespace
             for (const auto &s : c.samples)
             {
                 EXPECT_TRUE(own.count(g.index(g.cellOf(s))));
-                EXPECT_TRUE(lattice.insert({(long)std::floor(s.x() / 0.3), (long)std::floor(s.y() / 0.3),
-                                            (long)std::floor(s.z() / 0.3)}).second);
+                EXPECT_TRUE(lattice
+                                .insert({(long)std::floor(s.x() / 0.3), (long)std::floor(s.y() / 0.3),
+                                         (long)std::floor(s.z() / 0.3)})
+                                .second);
             }
             std::set<std::tuple<long, long, long>> all;
             for (std::size_t i : c.cells)
             {
                 const Eigen::Vector3d p = g.center(g.cellOfIndex(i));
-                all.insert({(long)std::floor(p.x() / 0.3), (long)std::floor(p.y() / 0.3), (long)std::floor(p.z() / 0.3)});
+                all.insert(
+                    {(long)std::floor(p.x() / 0.3), (long)std::floor(p.y() / 0.3), (long)std::floor(p.z() / 0.3)});
             }
             EXPECT_EQ(lattice.size(), all.size());
         }
@@ -291,7 +295,8 @@ TEST(FrontierManager, SetUpdatesAndShrinkingComponents)
     ExplorationMap map(GridGeometry::fromBox(kBounds, 0.1), kBounds);
     DepthCamera cam(camConfig());
     FrontierManager fm(map, cam, 0.2, frontierConfig());
-    auto slab = [&](Cell lo, Cell hi, Voxel v) {
+    auto slab = [&](Cell lo, Cell hi, Voxel v)
+    {
         for (int z = lo.z(); z <= hi.z(); ++z)
             for (int y = lo.y(); y <= hi.y(); ++y)
                 for (int x = lo.x(); x <= hi.x(); ++x)

@@ -2,8 +2,8 @@
    incremental updates, the tour and the goal on a hand-made corridor, FAEP's first-leg terms. */
 #include "ompl_scope/collision/StateSpace.h"
 #include "ompl_scope/mapping/OctomapMirror.h"
-#include "ompl_scope/planners/FaepPlanner.h"
-#include "ompl_scope/planners/FuelPlanner.h"
+#include "ompl_scope/planners/fuel/FaepPlanner.h"
+#include "ompl_scope/planners/fuel/FuelPlanner.h"
 #include "ompl_scope/trajectory/Trajectory.h"
 #include "tests/util/HandMadeWorld.h"
 
@@ -36,7 +36,8 @@ TEST(FuelCost, AgainstHandValues)
     FuelCostParams p;  // v 2, yd 1.57, w_dir 1.5
     const Eigen::Vector3d o(0, 0, 1), east(1, 0, 0), zero(0, 0, 0);
     // Moving east, goal 4 m north: L/v = 2, heading term 1.5 * pi/2; the yaw term is smaller.
-    EXPECT_NEAR(FuelPathCost::cost(4.0, o, east, 0.0, o + Eigen::Vector3d(0, 4, 0), 1.0, p), 2.0 + 1.5 * M_PI / 2, 1e-9);
+    EXPECT_NEAR(FuelPathCost::cost(4.0, o, east, 0.0, o + Eigen::Vector3d(0, 4, 0), 1.0, p), 2.0 + 1.5 * M_PI / 2,
+                1e-9);
     // At rest the heading term vanishes; a half turn (pi / 1.57 = 2.0010 s) dominates L/v = 2.
     EXPECT_NEAR(FuelPathCost::cost(4.0, o, zero, 0.0, o + Eigen::Vector3d(0, 4, 0), M_PI, p), M_PI / 1.57, 1e-9);
     // Straight ahead, no turn: L/v only, and L is the given length (a detour), not the distance.
@@ -163,8 +164,8 @@ TEST(FuelPlanner, TourVisitsPillarsAlongTheCorridorInOrder)
     w.changes = MapUpdate();
     VehicleState s2 = s;
     s2.time = 0.5;
-    PlanningContext ctx2{w.problem, w.map, w.frontier, nullptr, *w.checker, w.blacklist, w.camera, w.changes,
-                         s2,        w.timer, 3.0,      nullptr};
+    PlanningContext ctx2{w.problem, w.map,     w.frontier, nullptr, *w.checker, w.blacklist,
+                         w.camera,  w.changes, s2,         w.timer, 3.0,        nullptr};
     EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Keep);
     ctx2.remaining_s = 0.2;
     EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Goal);

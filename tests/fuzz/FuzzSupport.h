@@ -5,6 +5,7 @@
 
 #include "ompl_scope/util/Error.h"
 
+#include <unistd.h>
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -12,7 +13,6 @@
 #include <exception>
 #include <fstream>
 #include <string>
-#include <unistd.h>
 
 namespace ompl_scope
 {
@@ -24,7 +24,8 @@ namespace ompl_scope
         {
         public:
             /** \brief Writes data[0, size) to $TMPDIR (or /tmp)/ompl_scope_fuzz_<pid><ext>. */
-            TempInput(const std::uint8_t *data, std::size_t size, const std::string &ext) : path_(dir() + "/ompl_scope_fuzz_" + std::to_string(::getpid()) + ext)
+            TempInput(const std::uint8_t *data, std::size_t size, const std::string &ext)
+              : path_(dir() + "/ompl_scope_fuzz_" + std::to_string(::getpid()) + ext)
             {
                 std::ofstream out(path_, std::ios::binary | std::ios::trunc);
                 out.write(reinterpret_cast<const char *>(data), (std::streamsize)size);
@@ -72,22 +73,22 @@ namespace ompl_scope
 #ifdef OMPL_SCOPE_LIBFUZZER
 /** Thin libFuzzer entry point around NS::fuzzOne: an escaping exception is a crash, reported
     with its what() so the artifact explains itself. */
-#define OMPL_SCOPE_FUZZ_ENTRY(NS)                                                                  \
-    extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)              \
-    {                                                                                              \
-        try                                                                                        \
-        {                                                                                          \
-            return NS::fuzzOne(data, size);                                                        \
-        }                                                                                          \
-        catch (const std::exception &e)                                                            \
-        {                                                                                          \
-            std::fprintf(stderr, "fuzz: exception other than InputError: %s\n", e.what());         \
-        }                                                                                          \
-        catch (...)                                                                                \
-        {                                                                                          \
-            std::fprintf(stderr, "fuzz: non-std exception\n");                                     \
-        }                                                                                          \
-        std::abort();                                                                              \
+#define OMPL_SCOPE_FUZZ_ENTRY(NS)                                                          \
+    extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t *data, std::size_t size)      \
+    {                                                                                      \
+        try                                                                                \
+        {                                                                                  \
+            return NS::fuzzOne(data, size);                                                \
+        }                                                                                  \
+        catch (const std::exception &e)                                                    \
+        {                                                                                  \
+            std::fprintf(stderr, "fuzz: exception other than InputError: %s\n", e.what()); \
+        }                                                                                  \
+        catch (...)                                                                        \
+        {                                                                                  \
+            std::fprintf(stderr, "fuzz: non-std exception\n");                             \
+        }                                                                                  \
+        std::abort();                                                                      \
     }
 #else
 #define OMPL_SCOPE_FUZZ_ENTRY(NS)

@@ -31,7 +31,7 @@ namespace ompl_scope
                 return 0;
             }
         }  // namespace octomap
-    }  // namespace fuzz
+    }      // namespace fuzz
 }  // namespace ompl_scope
 
 OMPL_SCOPE_FUZZ_ENTRY(ompl_scope::fuzz::octomap)

@@ -16,7 +16,7 @@ namespace ompl_scope
                 return underContract([&] { loadPcd(in.path()); });
             }
         }  // namespace pcd
-    }  // namespace fuzz
+    }      // namespace fuzz
 }  // namespace ompl_scope
 
 OMPL_SCOPE_FUZZ_ENTRY(ompl_scope::fuzz::pcd)

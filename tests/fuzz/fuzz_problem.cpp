@@ -17,7 +17,7 @@ namespace ompl_scope
                 return underContract([&] { loadProblem(in.path()); });
             }
         }  // namespace problem
-    }  // namespace fuzz
+    }      // namespace fuzz
 }  // namespace ompl_scope
 
 OMPL_SCOPE_FUZZ_ENTRY(ompl_scope::fuzz::problem)

@@ -16,7 +16,7 @@ namespace ompl_scope
                 return underContract([&] { loadStl(in.path()); });
             }
         }  // namespace stl
-    }  // namespace fuzz
+    }      // namespace fuzz
 }  // namespace ompl_scope
 
 OMPL_SCOPE_FUZZ_ENTRY(ompl_scope::fuzz::stl)

@@ -18,7 +18,7 @@ namespace ompl_scope
                 return underContract([&] { ompl_scope::tsp::parseTsplib(in, "<fuzz input>"); });
             }
         }  // namespace tsp
-    }  // namespace fuzz
+    }      // namespace fuzz
 }  // namespace ompl_scope
 
 OMPL_SCOPE_FUZZ_ENTRY(ompl_scope::fuzz::tsp)

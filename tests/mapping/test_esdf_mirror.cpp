@@ -6,17 +6,20 @@
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <unistd.h>
 #include <cstdio>
 #include <fstream>
 #include <random>
 #include <string>
-#include <unistd.h>
 
 using namespace ompl_scope;
 
 namespace
 {
-    GridGeometry grid(const Box3 &b) { return GridGeometry::fromBox(b, 0.1); }
+    GridGeometry grid(const Box3 &b)
+    {
+        return GridGeometry::fromBox(b, 0.1);
+    }
 
     DepthFrame randomFrame(std::mt19937 &rng, const GridGeometry &g, int rays)
     {
@@ -35,17 +38,24 @@ namespace
         return f;
     }
 
-    octomap::point3d pt(const Eigen::Vector3d &p) { return octomap::point3d((float)p.x(), (float)p.y(), (float)p.z()); }
+    octomap::point3d pt(const Eigen::Vector3d &p)
+    {
+        return octomap::point3d((float)p.x(), (float)p.y(), (float)p.z());
+    }
 
     std::string tmpDir()
     {
-        const std::string d = std::string(OMPL_SCOPE_BINARY_DIR) + "/test_esdf_mirror_tmp." + std::to_string(::getpid());
+        const std::string d =
+            std::string(OMPL_SCOPE_BINARY_DIR) + "/test_esdf_mirror_tmp." + std::to_string(::getpid());
         std::string cmd = "mkdir -p '" + d + "'";
         EXPECT_EQ(std::system(cmd.c_str()), 0);
         return d;
     }
 
-    bool exists(const std::string &p) { return std::ifstream(p).good(); }
+    bool exists(const std::string &p)
+    {
+        return std::ifstream(p).good();
+    }
 
     // Brute-force distance (m) from c's centre to the nearest non-free grid cell centre, clamped.
     double bruteDistance(const ExplorationMap &m, const Cell &c, double maxDist)

@@ -13,7 +13,10 @@ using namespace ompl_scope;
 namespace
 {
     // 4 x 4 x 2 m at 0.1 m.
-    GridGeometry smallGrid() { return GridGeometry::fromBox(Box3{{0, 0, 0}, {4, 4, 2}}, 0.1); }
+    GridGeometry smallGrid()
+    {
+        return GridGeometry::fromBox(Box3{{0, 0, 0}, {4, 4, 2}}, 0.1);
+    }
     const Box3 kTask{{0.33, 0.27, 0.12}, {3.61, 3.75, 1.55}};
 
     DepthFrame frame(const Eigen::Vector3d &o, const std::vector<Eigen::Vector3d> &ends, const std::vector<int> &hits)
@@ -31,11 +34,13 @@ namespace
     std::vector<Cell> rayCells(const GridGeometry &g, const Eigen::Vector3d &o, const Eigen::Vector3d &e)
     {
         std::vector<Cell> v;
-        traverseCells(g, o, e, [&](const Cell &c) {
-            if (g.inside(c))
-                v.push_back(c);
-            return true;
-        });
+        traverseCells(g, o, e,
+                      [&](const Cell &c)
+                      {
+                          if (g.inside(c))
+                              v.push_back(c);
+                          return true;
+                      });
         return v;
     }
 
@@ -64,7 +69,8 @@ namespace
     {
         std::uniform_real_distribution<double> u(0.0, 1.0);
         const Box3 b = g.bounds();
-        auto pt = [&](double m) {
+        auto pt = [&](double m)
+        {
             return Eigen::Vector3d(b.min.x() + m + (b.max.x() - b.min.x() - 2 * m) * u(rng),
                                    b.min.y() + m + (b.max.y() - b.min.y() - 2 * m) * u(rng),
                                    b.min.z() + m + (b.max.z() - b.min.z() - 2 * m) * u(rng));
@@ -242,7 +248,7 @@ TEST(ExplorationMap, TaskCellsIncludeCentresOnTheTaskBoxBoundary)
         cells *= (std::size_t)(m.taskCells().max[a] - m.taskCells().min[a] + 1);
     if (cells != brute)
         FAIL() << "BUG (lead): taskCells has " << cells << " cells, " << brute
-                     << " cell centres lie in the task box: the min side drops centres on the boundary";
+               << " cell centres lie in the task box: the min side drops centres on the boundary";
     EXPECT_EQ(cells, brute);
 }
 
@@ -274,8 +280,8 @@ TEST(ExplorationMap, CoverageDropsWhenACellIsSetBackToUnknown)
     m.set(Cell(10, 10, 10), Voxel::Unknown);
     m.commit();
     if (m.knownInTask() != bruteKnownInTask(m))
-        FAIL() << "BUG (lead): set(c, Unknown) on a known task cell leaves knownInTask at "
-                     << m.knownInTask() << " (record() only counts Unknown -> known)";
+        FAIL() << "BUG (lead): set(c, Unknown) on a known task cell leaves knownInTask at " << m.knownInTask()
+               << " (record() only counts Unknown -> known)";
     EXPECT_EQ(m.knownInTask(), 0u);
 }
 
@@ -350,7 +356,8 @@ TEST(ExplorationMap, TrackClearanceMatchesSphereTestThroughChanges)
         m.integrate(randomFrame(rng, g, 100));  // tracking starts on a non-empty map
         m.trackClearance(r);
         EXPECT_EQ(m.clearanceRadius(), r);
-        auto check = [&](const char *when) {
+        auto check = [&](const char *when)
+        {
             int safe = 0, bad = 0;
             for (std::size_t i = 0; i < g.size(); ++i)
             {

@@ -14,7 +14,10 @@ using namespace ompl_scope;
 namespace
 {
     using Key = std::tuple<int, int, int>;
-    Key key(const Cell &c) { return Key(c.x(), c.y(), c.z()); }
+    Key key(const Cell &c)
+    {
+        return Key(c.x(), c.y(), c.z());
+    }
 
     GridGeometry testGrid()
     {
@@ -36,7 +39,8 @@ namespace
             if (std::abs(d[i]) < 1e-15)
                 continue;
             const double lo = std::min(a[i], b[i]), hi = std::max(a[i], b[i]);
-            for (int k = (int)std::floor((lo - g.origin[i]) / g.res) - 1; k <= (int)std::ceil((hi - g.origin[i]) / g.res) + 1; ++k)
+            for (int k = (int)std::floor((lo - g.origin[i]) / g.res) - 1;
+                 k <= (int)std::ceil((hi - g.origin[i]) / g.res) + 1; ++k)
             {
                 const double t = (g.origin[i] + k * g.res - a[i]) / d[i];
                 if (t > 0 && t < 1)
@@ -70,10 +74,12 @@ namespace
     std::vector<Cell> dda(const GridGeometry &g, const Eigen::Vector3d &a, const Eigen::Vector3d &b)
     {
         std::vector<Cell> v;
-        traverseCells(g, a, b, [&](const Cell &c) {
-            v.push_back(c);
-            return true;
-        });
+        traverseCells(g, a, b,
+                      [&](const Cell &c)
+                      {
+                          v.push_back(c);
+                          return true;
+                      });
         return v;
     }
 
@@ -146,10 +152,12 @@ TEST(Raycast, TraverseCellsStopsEarly)
     const std::vector<Cell> all = dda(g, a, b);
     ASSERT_GT(all.size(), 10u);
     std::vector<Cell> got;
-    const bool finished = traverseCells(g, a, b, [&](const Cell &c) {
-        got.push_back(c);
-        return got.size() < 5;
-    });
+    const bool finished = traverseCells(g, a, b,
+                                        [&](const Cell &c)
+                                        {
+                                            got.push_back(c);
+                                            return got.size() < 5;
+                                        });
     EXPECT_FALSE(finished);
     ASSERT_EQ(got.size(), 5u);
     for (int i = 0; i < 5; ++i)
@@ -174,12 +182,14 @@ TEST(Raycast, TraverseGridVisitsOnlyInsideCellsWithIndices)
             if (g.inside(c))
                 want.push_back(c);
         std::vector<Cell> got;
-        const bool finished = traverseGrid(g, a, b, [&](std::size_t idx, const Cell &c) {
-            EXPECT_TRUE(g.inside(c));
-            EXPECT_EQ(idx, g.index(c));
-            got.push_back(c);
-            return true;
-        });
+        const bool finished = traverseGrid(g, a, b,
+                                           [&](std::size_t idx, const Cell &c)
+                                           {
+                                               EXPECT_TRUE(g.inside(c));
+                                               EXPECT_EQ(idx, g.index(c));
+                                               got.push_back(c);
+                                               return true;
+                                           });
         EXPECT_TRUE(finished);
         if (!g.bounds().contains(a) || !g.bounds().contains(b))
             ++clipped;
@@ -198,25 +208,30 @@ TEST(Raycast, TraverseGridStopsEarlyAndMissesOutside)
     const GridGeometry g = testGrid();
     const Eigen::Vector3d a = g.center(Cell(0, 0, 0)), b = g.center(Cell(19, 14, 9));
     std::vector<Cell> got;
-    EXPECT_FALSE(traverseGrid(g, a, b, [&](std::size_t, const Cell &c) {
-        got.push_back(c);
-        return got.size() < 3;
-    }));
+    EXPECT_FALSE(traverseGrid(g, a, b,
+                              [&](std::size_t, const Cell &c)
+                              {
+                                  got.push_back(c);
+                                  return got.size() < 3;
+                              }));
     ASSERT_EQ(got.size(), 3u);
     EXPECT_EQ(got[0], Cell(0, 0, 0));
     // A segment entirely outside visits nothing.
     int n = 0;
     const Eigen::Vector3d o = g.bounds().max + Eigen::Vector3d(0.5, 0.5, 0.5);
-    EXPECT_TRUE(traverseGrid(g, o, o + Eigen::Vector3d(1, 0, 0), [&](std::size_t, const Cell &) {
-        ++n;
-        return true;
-    }));
+    EXPECT_TRUE(traverseGrid(g, o, o + Eigen::Vector3d(1, 0, 0),
+                             [&](std::size_t, const Cell &)
+                             {
+                                 ++n;
+                                 return true;
+                             }));
     EXPECT_EQ(n, 0);
     // A segment crossing the whole grid along x from outside: every cell of its row, in order.
     const double y = g.center(Cell(0, 7, 0)).y(), z = g.center(Cell(0, 0, 3)).z();
     got.clear();
     traverseGrid(g, Eigen::Vector3d(g.origin.x() - 1, y, z), Eigen::Vector3d(g.bounds().max.x() + 1, y, z),
-                 [&](std::size_t, const Cell &c) {
+                 [&](std::size_t, const Cell &c)
+                 {
                      got.push_back(c);
                      return true;
                  });

@@ -56,11 +56,13 @@ namespace
                const std::vector<std::uint8_t> &occ)
     {
         Cast c;
-        c.finished = traverseGrid(g, a, b, [&](std::size_t i, const Cell &cell) {
-            EXPECT_EQ(i, g.index(cell));
-            c.cells.push_back(i);
-            return occ.empty() || !occ[i];
-        });
+        c.finished = traverseGrid(g, a, b,
+                                  [&](std::size_t i, const Cell &cell)
+                                  {
+                                      EXPECT_EQ(i, g.index(cell));
+                                      c.cells.push_back(i);
+                                      return occ.empty() || !occ[i];
+                                  });
         return c;
     }
 
@@ -70,7 +72,8 @@ namespace
         Cast c;
         c.finished = traverseGridSkipping(
             g, blocks, a, b, [&](std::size_t bi) { return skipBlock[bi] != 0; },
-            [&](std::size_t i, const Cell &cell) {
+            [&](std::size_t i, const Cell &cell)
+            {
                 EXPECT_TRUE(g.inside(cell));
                 EXPECT_EQ(i, g.index(cell));
                 c.cells.push_back(i);
@@ -155,7 +158,8 @@ TEST(RaycastSkipping, DegenerateSegments)
     const Eigen::Vector3d a(g.origin.x() - 1, y, z), b(g.bounds().max.x() + 1, y, z);
     EXPECT_EQ(normalised(skipping(g, blocks, none, a, b, {}).cells, g, blocks, {}, 0).size(), 37u);
     const std::size_t lastBlock = blocks.indexOfCell(Cell(36, 3, 9));
-    const std::vector<std::size_t> c = normalised(skipping(g, blocks, every, a, b, {}).cells, g, blocks, every, lastBlock);
+    const std::vector<std::size_t> c =
+        normalised(skipping(g, blocks, every, a, b, {}).cells, g, blocks, every, lastBlock);
     ASSERT_EQ(c.size(), 1u);  // the last block holds only cell x = 36
     EXPECT_EQ(c[0], g.index(Cell(36, 3, 9)));
     // Entirely outside: nothing.
@@ -170,7 +174,8 @@ namespace
     {
         std::vector<int> d(blocks.size(), cap);
         const Eigen::Vector3i n = blocks.dims;
-        auto at = [&](int x, int y, int z) { return (std::size_t)x + (std::size_t)n.x() * (y + (std::size_t)n.y() * z); };
+        auto at = [&](int x, int y, int z)
+        { return (std::size_t)x + (std::size_t)n.x() * (y + (std::size_t)n.y() * z); };
         for (int z = 0; z < n.z(); ++z)
             for (int y = 0; y < n.y(); ++y)
                 for (int x = 0; x < n.x(); ++x)
@@ -262,25 +267,34 @@ TEST(BlockRaycaster, JumpsVisitWhatSingleStepsVisit)
             const Eigen::Vector3d a = randomPoint(rng, trial % 3 ? g.bounds() : around);
             const Eigen::Vector3d b = randomPoint(rng, around);
             std::vector<std::size_t> stepped, jumped;
-            auto rec = [](std::vector<std::size_t> &v) {
-                return [&v](std::size_t i, const Cell &) {
+            auto rec = [](std::vector<std::size_t> &v)
+            {
+                return [&v](std::size_t i, const Cell &)
+                {
                     v.push_back(i);
                     return true;
                 };
             };
-            caster.traverse(a, b, [&](std::size_t bi) { return bd[bi] > 0 ? 1 : 0; }, rec(stepped));
-            caster.traverse(a, b, [&](std::size_t bi) {
-                jumpsPossible += bd[bi] > 1;
-                return bd[bi];
-            }, rec(jumped));
+            caster.traverse(
+                a, b, [&](std::size_t bi) { return bd[bi] > 0 ? 1 : 0; }, rec(stepped));
+            caster.traverse(
+                a, b,
+                [&](std::size_t bi)
+                {
+                    jumpsPossible += bd[bi] > 1;
+                    return bd[bi];
+                },
+                rec(jumped));
             // Both are traverseGrid's cells outside the skipped blocks (b's block included), up
             // to the rounding steps into skipped blocks (which jumps, recomputing crossing times,
             // may take or not).
             const Cast all = plain(g, a, b, {});
             const std::size_t lastBlock = all.cells.empty() ? 0 : blocks.indexOfCell(g.cellOfIndex(all.cells.back()));
             const std::vector<std::size_t> want = normalised(all.cells, g, blocks, skippable, lastBlock);
-            ASSERT_EQ(normalised(stepped, g, blocks, skippable, lastBlock), want) << "scene " << scene << " trial " << trial;
-            ASSERT_EQ(normalised(jumped, g, blocks, skippable, lastBlock), want) << "scene " << scene << " trial " << trial;
+            ASSERT_EQ(normalised(stepped, g, blocks, skippable, lastBlock), want)
+                << "scene " << scene << " trial " << trial;
+            ASSERT_EQ(normalised(jumped, g, blocks, skippable, lastBlock), want)
+                << "scene " << scene << " trial " << trial;
         }
     }
     EXPECT_GT(jumpsPossible, 1000);  // the jumps were exercised

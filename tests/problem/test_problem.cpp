@@ -1,17 +1,17 @@
 /* Problem files: every shipped problem loads and builds; bad input is refused naming file and key. */
 #include "ompl_scope/util/Error.h"
-#include "ompl_scope/world/Problem.h"
 #include "ompl_scope/world/Observability.h"
+#include "ompl_scope/world/Problem.h"
 
 #include <gtest/gtest.h>
 #include <octomap/OcTree.h>
 
+#include <unistd.h>
 #include <algorithm>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <map>
-#include <unistd.h>
 
 using namespace ompl_scope;
 namespace fs = std::filesystem;
@@ -129,10 +129,11 @@ TEST(Problem, StartInCollisionIsRefused)
     if (!fs::exists(kMaps + "/complex_office.stl"))
         FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
     // README: complex_office (0, 0, 1) is 0.17 m from a diagonal wall.
-    std::string f = writeFile("office_bad_start.yaml", "scene: {file: complex_office.stl, epee_config: complex_office.yaml}\n"
-                                                       "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
-                                                       "task_box: {min: [-15, -15, 0], max: [15, 15, 2]}\n"
-                                                       "start: {position: [0, 0, 1]}\nresolution: 0.1\n");
+    std::string f = writeFile("office_bad_start.yaml",
+                              "scene: {file: complex_office.stl, epee_config: complex_office.yaml}\n"
+                              "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
+                              "task_box: {min: [-15, -15, 0], max: [15, 15, 2]}\n"
+                              "start: {position: [0, 0, 1]}\nresolution: 0.1\n");
     Problem p = loadProblem(f, kMaps);
     try
     {
@@ -152,10 +153,11 @@ TEST(Problem, SceneFilesResolveAgainstMapsDirThenEnvThenProblemDir)
 {
     if (!fs::exists(kMaps + "/complex_office.stl"))
         FAIL() << "shared maps not found at " << kMaps << " (tests need ../shared/maps)";
-    std::string f = writeFile("resolve.yaml", "scene: {file: complex_office.stl}\n"
-                                              "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
-                                              "task_box: {min: [-15, -15, 0], max: [15, 15, 2]}\n"
-                                              "start: {position: [0.5, -0.5, 1]}\nresolution: 0.1\n");
+    std::string f = writeFile("resolve.yaml",
+                              "scene: {file: complex_office.stl}\n"
+                              "map_bounds: {min: [-20, -20, -1], max: [20, 20, 3]}\n"
+                              "task_box: {min: [-15, -15, 0], max: [15, 15, 2]}\n"
+                              "start: {position: [0.5, -0.5, 1]}\nresolution: 0.1\n");
     ::unsetenv("OMPL_SCOPE_MAPS");
     EXPECT_EQ(fs::path(loadProblem(f, kMaps).scene.file), fs::path(kMaps + "/complex_office.stl").lexically_normal());
     ::setenv("OMPL_SCOPE_MAPS", kMaps.c_str(), 1);
@@ -190,7 +192,9 @@ TEST(Problem, BadInputIsAnInputErrorNamingFileAndKey)
         {"unknown vehicle key", {{"vehicle", "vehicle: {speed: 1}"}}, "vehicle.speed: unknown key"},
         {"unknown start key", {{"start", "start: {position: [0, 0, 1], pitch: 0}"}}, "start.pitch: unknown key"},
         {"unknown scene key", {{"scene", "scene: {generator: maze, colour: 1}"}}, "scene.colour: unknown key"},
-        {"unknown param", {{"scene", "scene: {generator: maze, params: {cells: 3}}"}}, "scene.params.cells: unknown key"},
+        {"unknown param",
+         {{"scene", "scene: {generator: maze, params: {cells: 3}}"}},
+         "scene.params.cells: unknown key"},
         {"unknown box key", {{"task_box", "task_box: {min: [-3, -3, 0], max: [3, 3, 3], mid: 0}"}}, "task_box.mid"},
         {"missing scene", {{"scene", ""}}, "scene: missing"},
         {"missing map_bounds", {{"map_bounds", ""}}, "map_bounds: missing"},
@@ -207,7 +211,9 @@ TEST(Problem, BadInputIsAnInputErrorNamingFileAndKey)
         {"position not a list", {{"start", "start: {position: 3}"}}, "start.position"},
         {"position inf", {{"start", "start: {position: [0, .inf, 1]}"}}, "start.position"},
         {"yaw a list", {{"start", "start: {position: [0, 0, 1], yaw: [1]}"}}, "start.yaw"},
-        {"bounds min too long", {{"map_bounds", "map_bounds: {min: [-5, -5, -1, 0], max: [5, 5, 4]}"}}, "map_bounds.min"},
+        {"bounds min too long",
+         {{"map_bounds", "map_bounds: {min: [-5, -5, -1, 0], max: [5, 5, 4]}"}},
+         "map_bounds.min"},
         {"inverted map", {{"map_bounds", "map_bounds: {min: [5, -5, -1], max: [-5, 5, 4]}"}}, "map_bounds"},
         {"empty task box", {{"task_box", "task_box: {min: [-3, -3, 0], max: [3, 3, 0]}"}}, "task_box"},
         {"task box outside", {{"task_box", "task_box: {min: [-3, -3, 0], max: [3, 3, 5]}"}}, "task_box"},
@@ -229,7 +235,9 @@ TEST(Problem, BadInputIsAnInputErrorNamingFileAndKey)
         {"file and generator", {{"scene", "scene: {generator: maze, file: x.stl}"}}, "scene"},
         {"neither file nor generator", {{"scene", "scene: {inflate: 1}"}}, "scene"},
         {"scene file missing", {{"scene", "scene: {file: no_such_scene.stl}"}}, "scene.file: not found: "},
-        {"epee config missing", {{"scene", "scene: {generator: maze, epee_config: nope.yaml}"}}, "scene.epee_config: not found"},
+        {"epee config missing",
+         {{"scene", "scene: {generator: maze, epee_config: nope.yaml}"}},
+         "scene.epee_config: not found"},
         {"unknown generator", {{"scene", "scene: {generator: castle}"}}, "scene.generator"},
         {"seed negative", {{"scene", "scene: {generator: maze, seed: -1}"}}, "scene.seed"},
         {"seed text", {{"scene", "scene: {generator: maze, seed: abc}"}}, "scene.seed"},
@@ -238,8 +246,17 @@ TEST(Problem, BadInputIsAnInputErrorNamingFileAndKey)
         {"param not a number", {{"scene", "scene: {generator: maze, params: {loops: many}}"}}, "scene.params.loops"},
         {"scene too big for map", {{"scene", "scene: {generator: maze, params: {cells_x: 9}}"}}, "map_bounds"},
         {"yaml syntax", {{"zz", "resolution: [0.1"}}, "line"},
-        {"root not a map", {{"name", "- a"}, {"scene", ""}, {"map_bounds", ""}, {"task_box", ""}, {"start", ""},
-                            {"resolution", ""}, {"sensor", ""}, {"vehicle", ""}, {"time_limit", ""}}, "expected a mapping"},
+        {"root not a map",
+         {{"name", "- a"},
+          {"scene", ""},
+          {"map_bounds", ""},
+          {"task_box", ""},
+          {"start", ""},
+          {"resolution", ""},
+          {"sensor", ""},
+          {"vehicle", ""},
+          {"time_limit", ""}},
+         "expected a mapping"},
     };
     int n = 0;
     for (const BadCase &c : cases)
@@ -277,10 +294,12 @@ TEST(Problem, OctomapScenesLoadTheirOccupiedLeaves)
             tree.updateNode(octomap::point3d((float)x, (float)y, -0.1f), true);
     std::string bt = (tempDir() / "floor.bt").string();
     ASSERT_TRUE(tree.writeBinary(bt));
-    std::string text = "scene: {file: floor.bt}\n"
-                       "map_bounds: {min: [-3, -3, -1], max: [3, 3, 3]}\n"
-                       "task_box: {min: [-2, -2, 0], max: [2, 2, 2]}\n";
-    Problem p = loadProblem(writeFile("floor.yaml", text + "start: {position: [0, 0, 1]}\nresolution: 0.1\n"), tempDir().string());
+    std::string text =
+        "scene: {file: floor.bt}\n"
+        "map_bounds: {min: [-3, -3, -1], max: [3, 3, 3]}\n"
+        "task_box: {min: [-2, -2, 0], max: [2, 2, 2]}\n";
+    Problem p = loadProblem(writeFile("floor.yaml", text + "start: {position: [0, 0, 1]}\nresolution: 0.1\n"),
+                            tempDir().string());
     Scene s = buildScene(p);
     EXPECT_TRUE(s.mesh.triangles.empty());
     EXPECT_EQ(s.truth->countOccupied(), 40u * 40u * 2u);

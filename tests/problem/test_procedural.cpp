@@ -1,7 +1,7 @@
 /* Procedural scenes: deterministic per seed, inside their bounds, closed, and explorable. */
 #include "ompl_scope/util/Error.h"
-#include "ompl_scope/world/Problem.h"
 #include "ompl_scope/world/Observability.h"
+#include "ompl_scope/world/Problem.h"
 
 #include <gtest/gtest.h>
 

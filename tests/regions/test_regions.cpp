@@ -79,8 +79,10 @@ TEST(Probes, SegmentIntersection)
     EXPECT_FALSE(segmentsIntersect(V(0, 0), V(1, 0), V(2, 0), V(3, 0)));
     Probe a, b;
     a.valid = b.valid = true;
-    a.a = V(0, 0); a.b = V(2, 2);
-    b.a = V(0, 2); b.b = V(2, 0);
+    a.a = V(0, 0);
+    a.b = V(2, 2);
+    b.a = V(0, 2);
+    b.b = V(2, 0);
     EXPECT_EQ(countIntersections({a}, {b}), 1);
     b.layer = 1;
     EXPECT_EQ(countIntersections({a}, {b}), 0);  // other layer
@@ -112,7 +114,8 @@ TEST(Regions, AlgorithmOneAndIsolation)
     EXPECT_DOUBLE_EQ(isolationScore(0.5, 0.1, 2, 5.0), 1.0 / (1.0 + 1.0 + 0.5));
     // Nodes 10, 11 cross probes twice and are close on the graph: one region. Node 12 crosses
     // node 11 once only (below N_thr = 2): its own region, and N_ext counts that crossing.
-    auto probe = [](Eigen::Vector2d a, Eigen::Vector2d b, int dir) {
+    auto probe = [](Eigen::Vector2d a, Eigen::Vector2d b, int dir)
+    {
         Probe p;
         p.valid = true;
         p.a = a;
@@ -142,7 +145,8 @@ TEST(Regions, AlgorithmOneAndIsolation)
     EXPECT_NEAR(b.d_avg, 2.5, 1e-9);  // one direction, depth 2.5
     EXPECT_NEAR(b.s_iso, 1.0 / (1.0 + 0.5 + 0.25), 1e-9);
     // The same pair far apart on the graph (d_skel >= D_prox): no strong connection.
-    RegionResult far = analyzeRegions({n10, n11, n12}, [](int, int) { return 100.0; }, c);
+    RegionResult far = analyzeRegions(
+        {n10, n11, n12}, [](int, int) { return 100.0; }, c);
     EXPECT_EQ(far.regions.size(), 3u);
     // T_size = 1: the joined region is split by k-means.
     c.T_size = 1;

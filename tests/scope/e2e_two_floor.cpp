@@ -20,8 +20,8 @@ TEST(ScopeExplore, TwoFloorBuildingOnBothFloors)
     const std::string problemFile = OMPL_SCOPE_SOURCE_DIR "/problems/two_floor.yaml";
     const fs::path out = fs::temp_directory_path() / "ompl_scope_e2e_scope_two_floor";
     fs::remove_all(out);
-    const std::string cmd = std::string(OMPL_SCOPE_BINARY_DIR "/bin/ompl_scope_explore") + " --problem " +
-                            problemFile + " --planner scope --deterministic --out " + out.string() + " > /dev/null 2>&1";
+    const std::string cmd = std::string(OMPL_SCOPE_BINARY_DIR "/bin/ompl_scope_explore") + " --problem " + problemFile +
+                            " --planner scope --deterministic --out " + out.string() + " > /dev/null 2>&1";
     ASSERT_EQ(std::system(cmd.c_str()), 0);
     std::ifstream in(out / "summary.json");
     std::stringstream ss;

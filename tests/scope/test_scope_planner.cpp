@@ -1,6 +1,6 @@
 // SCOPE's cost terms against the paper's equations, the RSP target on a hand-made graph, and the
 // planner's declared parameters.
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 
 #include "ompl_scope/collision/StateSpace.h"
 
@@ -59,8 +59,8 @@ TEST(ScopeCost, NextLegIsTheCheapestOnwardViewpoint)
     EXPECT_NEAR(next[2], 1.5 + 4.0 / 3.0, 1e-12);
     // Alone, or with a coincident viewpoint only: no second leg.
     EXPECT_EQ(scopeNextLegTimes({{1, 1, 1}}, {Eigen::Vector3d::Zero()}, vmax, amax)[0], 0.0);
-    EXPECT_EQ(scopeNextLegTimes({{1, 1, 1}, {1, 1, 1}}, std::vector<Eigen::Vector3d>(2, Eigen::Vector3d::Zero()),
-                                vmax, amax)[0],
+    EXPECT_EQ(scopeNextLegTimes({{1, 1, 1}, {1, 1, 1}}, std::vector<Eigen::Vector3d>(2, Eigen::Vector3d::Zero()), vmax,
+                                amax)[0],
               0.0);
 }
 
@@ -115,15 +115,16 @@ TEST(ScopeRoute, SpanSkipsSeenNodesAndTheDetourToTheCandidateNode)
     EXPECT_EQ(span.first, 2u);
     EXPECT_EQ(span.second, 4u);
     // At most three leading nodes are skipped (bounded segment tests).
-    span = scopeRouteSpan(6, [](std::size_t) { return true; }, [](std::size_t) { return false; }, vpFromVehicle, false);
+    span = scopeRouteSpan(
+        6, [](std::size_t) { return true; }, [](std::size_t) { return false; }, vpFromVehicle, false);
     EXPECT_EQ(span.first, 3u);
     // One node left and the viewpoint in sight: fly straight to it.
-    span = scopeRouteSpan(2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; },
-                          true);
+    span = scopeRouteSpan(
+        2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; }, true);
     EXPECT_EQ(span.first, span.second);
     // ... but not without trimming.
-    span = scopeRouteSpan(2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; },
-                          false);
+    span = scopeRouteSpan(
+        2, [](std::size_t) { return true; }, [](std::size_t) { return false; }, [] { return true; }, false);
     EXPECT_EQ(span.second - span.first, 1u);
 }
 
@@ -175,13 +176,16 @@ TEST(ScopeRsp, TargetOnHandMadeGraph)
     cfg.d_conn = 1.05;
     cfg.min_clearance = 0.8;
     cfg.ridge_nodes = false;
-    SkeletonGraph g(src, [](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, cfg);
+    SkeletonGraph g(
+        src, [](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, cfg);
     g.rebuild();
     ASSERT_GE(g.numNodes(), 19u);
-    auto nodeAt = [&](double x) {
+    auto nodeAt = [&](double x)
+    {
         int best = -1;
         for (int i = 0; i < (int)g.nodes().size(); ++i)
-            if (g.nodes()[i].alive && (best < 0 || std::abs(g.nodes()[i].position.x() - x) < std::abs(g.nodes()[best].position.x() - x)))
+            if (g.nodes()[i].alive &&
+                (best < 0 || std::abs(g.nodes()[i].position.x() - x) < std::abs(g.nodes()[best].position.x() - x)))
                 best = i;
         return best;
     };
@@ -203,9 +207,9 @@ TEST(ScopePlanner, DeclaresThePapersParameters)
     auto space = makeExplorationStateSpace(Box3{{-1, -1, -1}, {1, 1, 1}});
     auto si = std::make_shared<ExplorationSpaceInformation>(space);
     ScopePlanner p(si);
-    for (const char *name : {"downsample", "d_thr", "d_conn", "theta_thr", "d_init", "d_max", "d_prox", "n_thr", "t_size",
-                             "alpha", "beta", "iso_threshold", "k", "use_pir", "use_rsp", "use_pp", "graph", "trim_route",
-                             "lookahead"})
+    for (const char *name :
+         {"downsample", "d_thr", "d_conn", "theta_thr", "d_init", "d_max", "d_prox", "n_thr", "t_size", "alpha", "beta",
+          "iso_threshold", "k", "use_pir", "use_rsp", "use_pp", "graph", "trim_route", "lookahead"})
         EXPECT_TRUE(p.params().hasParam(name)) << name;
     EXPECT_TRUE(p.params().setParam("graph", "gvd"));
     EXPECT_EQ(p.getGraph(), "gvd");

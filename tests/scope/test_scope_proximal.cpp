@@ -1,7 +1,7 @@
 // SCOPE's proximal planner through plan() on a hand-made map: a walled corridor with an unknown
 // pillar on each side of the vehicle. The choice must minimise C_pos for the vehicle's velocity
 // (t_init charges a reversal), and blacklisted viewpoints are never targeted.
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 #include "tests/util/HandMadeWorld.h"
 
 #include <gtest/gtest.h>
@@ -70,7 +70,8 @@ TEST(ScopeProximal, ChoiceMinimisesPositionCostForTheVehiclesVelocity)
     ASSERT_EQ(w.frontier.clusters().size(), 2u);
     const VehicleLimits &lim = w.problem.vehicle;
     const double x0 = 13.5;
-    auto cost = [&](const PlanResult &r, double vx) {
+    auto cost = [&](const PlanResult &r, double vx)
+    {
         std::vector<Eigen::Vector3d> route{at(x0, 0.0).position};
         route.insert(route.end(), r.path.begin(), r.path.end());
         route.push_back(r.goal);
@@ -114,7 +115,8 @@ TEST(ScopeProximal, SequenceChoiceMinimisesPositionCostPlusTheOpenPathOn)
     ASSERT_LT(behind.goal.x(), x0);
     ASSERT_GT(ahead.goal.x(), x0);
     const std::vector<Eigen::Vector3d> goals{behind.goal, ahead.goal};
-    auto score = [&](const PlanResult &r, std::size_t k, double vx) {
+    auto score = [&](const PlanResult &r, std::size_t k, double vx)
+    {
         std::vector<Eigen::Vector3d> route{at(x0, 0.0).position};
         route.insert(route.end(), r.path.begin(), r.path.end());
         route.push_back(r.goal);
@@ -203,7 +205,8 @@ TEST(ScopeProximal, SecondaryTargetsTurnTheViewpointsYaw)
     // the same goal is flown to with the yaw turned towards the neighbours, in at least one pose.
     World w(kCorridor, true);
     threePillars(w);
-    auto viewpointYaw = [&](const Eigen::Vector3d &goal) {
+    auto viewpointYaw = [&](const Eigen::Vector3d &goal)
+    {
         for (const FrontierCluster &c : w.frontier.clusters())
             for (const Viewpoint &vp : c.viewpoints)
                 if ((vp.position - goal).norm() < 1e-9)
@@ -237,7 +240,8 @@ TEST(ScopeProximal, YawTimeChargesTheTurnToTheViewpointsYaw)
     threePillars(w);
     w.problem.vehicle.yaw_rate_max = 0.5;  // a slow turn, so that it outweighs a few metres
     const VehicleLimits &lim = w.problem.vehicle;
-    auto planAt = [&](double x, double yaw, bool yawTime) {
+    auto planAt = [&](double x, double yaw, bool yawTime)
+    {
         ScopePlanner p(w.si);
         p.setLookahead(0.0);
         p.setSecondaryYaw(false);  // the emitted yaw is the viewpoint's, the one costed
@@ -247,7 +251,8 @@ TEST(ScopeProximal, YawTimeChargesTheTurnToTheViewpointsYaw)
         s.yaw = yaw;
         return p.plan(w.context(s));
     };
-    auto cost = [&](const PlanResult &r, double x, double yaw) {
+    auto cost = [&](const PlanResult &r, double x, double yaw)
+    {
         std::vector<Eigen::Vector3d> route{at(x, 0.0).position};
         route.insert(route.end(), r.path.begin(), r.path.end());
         route.push_back(r.goal);
@@ -282,7 +287,8 @@ TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)
     w.commit();
     const VehicleLimits &lim = w.problem.vehicle;
     const VehicleState s = at(12.0, 0.0);
-    auto planWith = [&](double tol) {
+    auto planWith = [&](double tol)
+    {
         ScopePlanner p(w.si);
         p.setViewpointTolerance(tol);
         return p.plan(w.context(s));
@@ -290,7 +296,8 @@ TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)
     const PlanResult most = planWith(0.0), quick = planWith(0.2);
     ASSERT_EQ(most.status, PlanResult::Status::Goal);
     ASSERT_EQ(quick.status, PlanResult::Status::Goal);
-    auto time = [&](const Eigen::Vector3d &q) {
+    auto time = [&](const Eigen::Vector3d &q)
+    {
         const Eigen::Vector3d d = q - s.position;
         return d.norm() / lim.v_max + scopeInitTime(s.velocity, d.normalized(), lim.v_max, lim.a_max);
     };
@@ -309,7 +316,8 @@ TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)
         if ((vp.position - quick.goal).norm() < 1e-9)
             EXPECT_GE(vp.gain, 0.8 * top);
         else if (vp.gain >= 0.8 * top && (vp.position - s.position).norm() >= 0.75)
-            EXPECT_GE(time(vp.position), time(quick.goal) - 1e-9) << "a quicker viewpoint at " << vp.position.transpose();
+            EXPECT_GE(time(vp.position), time(quick.goal) - 1e-9)
+                << "a quicker viewpoint at " << vp.position.transpose();
     }
     EXPECT_GT((quick.goal - most.goal).norm(), 0.5) << "the tolerance changed nothing: the test shows nothing";
     EXPECT_LT(time(quick.goal), time(most.goal));

@@ -104,9 +104,9 @@ TEST(DepthCamera, FieldOfViewOfTheRayGrid)
     const double wantH = std::atan((1.0 - 1.0 / 21) * tanH), wantV = std::atan((1.0 - 1.0 / 15) * tanV);
     const Eigen::Vector3d left = dirOf(f, 7 * 21 + 0), right = dirOf(f, 7 * 21 + 20);
     const Eigen::Vector3d down = dirOf(f, 0 * 21 + 10), up = dirOf(f, 14 * 21 + 10);
-    EXPECT_NEAR(std::atan2(left.y(), left.x()), wantH, 1e-6);     // column 0 looks left (+y)
+    EXPECT_NEAR(std::atan2(left.y(), left.x()), wantH, 1e-6);  // column 0 looks left (+y)
     EXPECT_NEAR(std::atan2(right.y(), right.x()), -wantH, 1e-6);
-    EXPECT_NEAR(std::atan2(up.z(), up.x()), wantV, 1e-6);         // last row looks up
+    EXPECT_NEAR(std::atan2(up.z(), up.x()), wantV, 1e-6);  // last row looks up
     EXPECT_NEAR(std::atan2(down.z(), down.x()), -wantV, 1e-6);
     // The outermost rays are within half a pixel of hfov/2 and vfov/2.
     EXPECT_NEAR(std::atan2(left.y(), left.x()), M_PI / 4, 0.5 * (M_PI / 2) / 21 + 1e-9);
@@ -139,9 +139,8 @@ TEST(DepthCamera, InFrustumAgreesWithRayDirections)
         }
         // Just inside / outside the horizontal and vertical edges.
         const double cy = std::cos(yaw), sy = std::sin(yaw);
-        auto world = [&](double fwd, double left, double up) -> Eigen::Vector3d {
-            return p + Eigen::Vector3d(cy * fwd - sy * left, sy * fwd + cy * left, up);
-        };
+        auto world = [&](double fwd, double left, double up) -> Eigen::Vector3d
+        { return p + Eigen::Vector3d(cy * fwd - sy * left, sy * fwd + cy * left, up); };
         EXPECT_TRUE(cam.inFrustum(p, yaw, world(0.5, 0.5 * std::tan(M_PI / 4 - 0.01), 0)));
         EXPECT_FALSE(cam.inFrustum(p, yaw, world(0.5, 0.5 * std::tan(M_PI / 4 + 0.01), 0)));
         EXPECT_TRUE(cam.inFrustum(p, yaw, world(0.5, 0, -0.5 * std::tan(M_PI / 6 - 0.01))));

@@ -75,8 +75,10 @@ namespace
 TEST(Explore, NearestFrontierExploresProceduralMaze)
 {
     const fs::path out = freshDir("maze");
-    const ToolRun r = explore("--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier "
-                          "--deterministic --out " + out.string());
+    const ToolRun r = explore("--problem " + kSrc +
+                              "/tests/data/maze_small.yaml --planner nearest_frontier "
+                              "--deterministic --out " +
+                              out.string());
     ASSERT_EQ(r.status, 0) << r.err;
     const std::string s = slurp(out / "summary.json");
     EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
@@ -100,7 +102,8 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     {
         double t = 0, x, y, z, yaw, pathM = -1.0;
         int built = 0, hint = -1;
-        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d", &t, &x, &y, &z, &yaw, &built, &pathM, &hint), 8)
+        ASSERT_EQ(
+            std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d", &t, &x, &y, &z, &yaw, &built, &pathM, &hint), 8)
             << row;
         // A built path is at least as long as the straight line to the goal; an unbuilt one has none.
         if (built)
@@ -127,7 +130,8 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
 TEST(Explore, DeterministicModeRepeatsExactly)
 {
     const fs::path a = freshDir("det_a"), b = freshDir("det_b");
-    const std::string common = "--problem " + kSrc + "/tests/data/maze_small.yaml --planner nearest_frontier "
+    const std::string common = "--problem " + kSrc +
+                               "/tests/data/maze_small.yaml --planner nearest_frontier "
                                "--deterministic --seed 7 --time-limit 25 --out ";
     ASSERT_EQ(explore(common + a.string()).status, 0);
     ASSERT_EQ(explore(common + b.string()).status, 0);
@@ -142,7 +146,8 @@ TEST(Explore, BadInputIsRejectedCleanly)
 {
     const fs::path tmp = freshDir("bad");
     fs::create_directories(tmp);
-    auto write = [&](const std::string &name, const std::string &text) {
+    auto write = [&](const std::string &name, const std::string &text)
+    {
         std::ofstream(tmp / name) << text;
         return (tmp / name).string();
     };
@@ -152,11 +157,12 @@ TEST(Explore, BadInputIsRejectedCleanly)
         std::string args, mustMention;
     };
     const std::string unknownKey = write("unknown_key.yaml", good + "colour: red\n");
-    const std::string inverted = write("inverted.yaml", std::regex_replace(good, std::regex("task_box:.*\n"),
-                                                                          "task_box: {min: [1, 1, 2], max: [0, 0, 0]}\n"));
+    const std::string inverted =
+        write("inverted.yaml",
+              std::regex_replace(good, std::regex("task_box:.*\n"), "task_box: {min: [1, 1, 2], max: [0, 0, 0]}\n"));
     const std::string truncated = write("truncated.stl", std::string(84, 's'));
-    const std::string stlProblem = write("stl.yaml", std::regex_replace(good, std::regex("scene:\n(  .*\n)+"),
-                                                                       "scene:\n  file: " + truncated + "\n"));
+    const std::string stlProblem = write(
+        "stl.yaml", std::regex_replace(good, std::regex("scene:\n(  .*\n)+"), "scene:\n  file: " + truncated + "\n"));
     const std::vector<Case> cases = {
         {"--problem /nonexistent.yaml --planner nearest_frontier", "nonexistent.yaml"},
         {"--problem " + unknownKey + " --planner nearest_frontier", "colour"},
@@ -190,7 +196,7 @@ TEST(Explore, StartInCollisionIsRefused)
     p = std::regex_replace(p, std::regex("start:.*\n"), "start: {position: [0.0, 0.0, 1.0], yaw: 0.0}\n");
     std::ofstream(tmp / "office_collide.yaml") << p;
     const ToolRun r = explore("--problem " + (tmp / "office_collide.yaml").string() + " --maps " + kMaps +
-                          " --planner nearest_frontier --out " + (tmp / "out").string());
+                              " --planner nearest_frontier --out " + (tmp / "out").string());
     EXPECT_EQ(r.status, 2) << r.err;
     EXPECT_NE(r.err.find("start.position"), std::string::npos) << r.err;
     EXPECT_FALSE(fs::exists(tmp / "out"));

@@ -71,7 +71,8 @@ namespace
     class ScriptedPlanner : public ExplorationPlanner
     {
     public:
-        ScriptedPlanner(const ompl::base::SpaceInformationPtr &si, std::vector<Eigen::Vector3d> goals, bool keepAfterFirst)
+        ScriptedPlanner(const ompl::base::SpaceInformationPtr &si, std::vector<Eigen::Vector3d> goals,
+                        bool keepAfterFirst)
           : ExplorationPlanner(si, "scripted"), goals_(std::move(goals)), keep_(keepAfterFirst)
         {
         }
@@ -113,9 +114,8 @@ namespace
 
     PlannerFactory scripted(std::vector<Eigen::Vector3d> goals, bool keepAfterFirst = false)
     {
-        return [goals, keepAfterFirst](ExplorationSetup &s) {
-            return std::make_shared<ScriptedPlanner>(s.getSpaceInformation(), goals, keepAfterFirst);
-        };
+        return [goals, keepAfterFirst](ExplorationSetup &s)
+        { return std::make_shared<ScriptedPlanner>(s.getSpaceInformation(), goals, keepAfterFirst); };
     }
 
     PlannerFactory byName(const std::string &name)
@@ -227,7 +227,7 @@ TEST(Stuck, UnreachableGoalsEndTheRunAsStuck)
     EXPECT_EQ(r.terminated_by, "stuck");
     EXPECT_FALSE(r.completed);
     EXPECT_EQ(r.failed_goals, (std::size_t)n);
-    EXPECT_EQ(r.iterations, (std::size_t)n);  // one plan() per failure, nothing else
+    EXPECT_EQ(r.iterations, (std::size_t)n);   // one plan() per failure, nothing else
     EXPECT_LT(r.exploration_time_s, n * 0.2);  // a failure costs about one frame
     EXPECT_EQ(r.collisions, 0u);
     EXPECT_LT(r.path_length_m, 1e-6);  // it never moved

@@ -90,7 +90,8 @@ TEST(SkeletonGraph, CorridorGivesAChain)
     f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
     f.compute();
     FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
-    SkeletonGraph g(src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    SkeletonGraph g(
+        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
     g.rebuild();
     ASSERT_GE(g.numNodes(), 5u);
     // A chain: one component, every degree <= 2, exactly two ends, n - 1 edges.
@@ -107,7 +108,10 @@ TEST(SkeletonGraph, CorridorGivesAChain)
     const auto comp = g.components();
     for (std::size_t i = 0; i < comp.size(); ++i)
         if (g.nodes()[i].alive)
-            EXPECT_EQ(comp[i], comp[std::find_if(g.nodes().begin(), g.nodes().end(), [](const SkeletonNode &n) { return n.alive; }) - g.nodes().begin()]);
+            EXPECT_EQ(
+                comp[i],
+                comp[std::find_if(g.nodes().begin(), g.nodes().end(), [](const SkeletonNode &n) { return n.alive; }) -
+                     g.nodes().begin()]);
 }
 
 TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
@@ -118,7 +122,8 @@ TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
     f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
     f.compute();
     FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
-    SkeletonGraph g(src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    SkeletonGraph g(
+        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
     g.rebuild();
     int deg3 = 0;
     for (const auto &n : g.nodes())
@@ -140,7 +145,8 @@ TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
                 north = i;
         }
     const GraphSearch s = g.search({{west, 0.0}});
-    const double straight = std::abs(g.nodes()[west].position.x() - 5.0) + std::abs(g.nodes()[north].position.y() - 1.5);
+    const double straight =
+        std::abs(g.nodes()[west].position.x() - 5.0) + std::abs(g.nodes()[north].position.y() - 1.5);
     EXPECT_LT(s.dist[north], straight * 1.3 + 0.5);
     EXPECT_GT(s.dist[north], (g.nodes()[north].position - g.nodes()[west].position).norm() - 1e-9);
     const auto hops = g.hopsFrom({west});
@@ -171,10 +177,12 @@ TEST(SkeletonGraph, IncrementalMatchesRebuild)
     SkeletonGraph full(src, segFree, c);
     full.rebuild();
     ASSERT_GT(full.numNodes(), 5u);
-    auto nearest = [](const SkeletonGraph &g, const Eigen::Vector3d &p) {
+    auto nearest = [](const SkeletonGraph &g, const Eigen::Vector3d &p)
+    {
         int best = -1;
         for (int i = 0; i < (int)g.nodes().size(); ++i)
-            if (g.nodes()[i].alive && (best < 0 || (g.nodes()[i].position - p).norm() < (g.nodes()[best].position - p).norm()))
+            if (g.nodes()[i].alive &&
+                (best < 0 || (g.nodes()[i].position - p).norm() < (g.nodes()[best].position - p).norm()))
                 best = i;
         return best;
     };
@@ -186,7 +194,8 @@ TEST(SkeletonGraph, IncrementalMatchesRebuild)
             EXPECT_LE((inc.nodes()[m].position - n.position).norm(), c.d_thr + 1e-9);
         }
     // Same connectivity: one component each (the revealed space is connected).
-    auto count = [](const SkeletonGraph &g) {
+    auto count = [](const SkeletonGraph &g)
+    {
         const auto comp = g.components();
         return comp.empty() ? 0 : *std::max_element(comp.begin(), comp.end()) + 1;
     };

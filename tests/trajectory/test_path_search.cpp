@@ -30,12 +30,14 @@ namespace
                     return false;
             return true;
         }
-        PointValidFn pointFn() const { return [this](const Eigen::Vector3d &p) { return point(p); }; }
+        PointValidFn pointFn() const
+        {
+            return [this](const Eigen::Vector3d &p) { return point(p); };
+        }
         SegmentValidFn segmentFn() const
         {
-            return [this](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-                return sampledSegmentValid(pointFn(), a, b, 0.05);
-            };
+            return [this](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+            { return sampledSegmentValid(pointFn(), a, b, 0.05); };
         }
         ompl::base::SpaceInformationPtr si() const
         {
@@ -141,11 +143,11 @@ TEST(TrajectoryPlanner, PlansAroundWallWithMovingStart)
     EXPECT_LE((s.back().p - req.goal_p).norm(), 1e-9);
     for (std::size_t k = 1; k < s.size(); ++k)
         ASSERT_TRUE(w.segmentFn()(s[k - 1].p, s[k].p)) << k;
-    std::printf("planner: %zu waypoints, L=%.2f, T=%.2f s (estimate %.2f), search %.2f ms, shortcut %.2f ms, "
-                "timing %.2f ms, start mode %d, stops %d\n",
-                r.waypoints.size(), r.path_length, r.trajectory.duration(),
-                estimateTime(r.waypoints, req.start_v, req.limits), r.search_ms, r.shortcut_ms,
-                r.parameterize_ms, (int)r.time_stats.start, r.time_stats.corner_stops);
+    std::printf(
+        "planner: %zu waypoints, L=%.2f, T=%.2f s (estimate %.2f), search %.2f ms, shortcut %.2f ms, "
+        "timing %.2f ms, start mode %d, stops %d\n",
+        r.waypoints.size(), r.path_length, r.trajectory.duration(), estimateTime(r.waypoints, req.start_v, req.limits),
+        r.search_ms, r.shortcut_ms, r.parameterize_ms, (int)r.time_stats.start, r.time_stats.corner_stops);
 
     // A valid hint is used; a goal in the wall is refused; an enclosed start escapes.
     req.hint = Waypoints{{3, 2, 1.5}, {9, 9.2, 1.5}, {11, 9.2, 1.5}, {17, 3, 1.5}};

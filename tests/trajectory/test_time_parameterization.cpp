@@ -14,10 +14,7 @@ namespace
     struct Box
     {
         Eigen::Vector3d lo, hi;
-        double dist(const Eigen::Vector3d &p) const
-        {
-            return (p.cwiseMax(lo).cwiseMin(hi) - p).norm();
-        }
+        double dist(const Eigen::Vector3d &p) const { return (p.cwiseMax(lo).cwiseMin(hi) - p).norm(); }
     };
     // Boxes inflated by the vehicle radius; segments sampled every 0.05 m.
     struct BoxWorld
@@ -116,7 +113,8 @@ TEST(TimeParameterization, LCorridorBlendsCornerWithoutStopping)
     world.boxes = {{{-5, 0.5, -1}, {9.5, 15, 4}},  // inner block
                    {{-5, -5, -1}, {15, -0.5, 4}},  // outer wall below
                    {{10.5, -5, -1}, {15, 15, 4}},  // outer wall right
-                   {{-5, -5, -2}, {15, 15, 0}},   {{-5, -5, 3}, {15, 15, 5}}};
+                   {{-5, -5, -2}, {15, 15, 0}},
+                   {{-5, -5, 3}, {15, 15, 5}}};
     const Waypoints w{{0, 0, 1.5}, {10, 0, 1.5}, {10, 10, 1.5}};
     ASSERT_TRUE(world.segment(w[0], w[1]) && world.segment(w[1], w[2]));
     VehicleLimits lim;
@@ -141,8 +139,8 @@ TEST(TimeParameterization, LCorridorBlendsCornerWithoutStopping)
     EXPECT_GT(speedAtCorner, 0.5);
     EXPECT_GT(minClear, world.radius);
     EXPECT_EQ(tp.stats().corner_stops, 0);
-    std::printf("L corridor: T=%.2fs length=%.2fm corner speed %.2f m/s, shrunk %d, %.3f ms\n",
-                tr->duration(), tr->length(), speedAtCorner, tp.stats().blends_shrunk, ms);
+    std::printf("L corridor: T=%.2fs length=%.2fm corner speed %.2f m/s, shrunk %d, %.3f ms\n", tr->duration(),
+                tr->length(), speedAtCorner, tp.stats().blends_shrunk, ms);
 }
 
 TEST(TimeParameterization, ReversingInitialVelocity)
@@ -167,7 +165,8 @@ TEST(TimeParameterization, MisalignedVelocityAndShortPaths)
 {
     VehicleLimits lim;
     TimeParameterization tp([](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, lim);
-    for (const Waypoints &w : {Waypoints{{0, 0, 0}}, Waypoints{{0, 0, 0}, {0.1, 0, 0}}, Waypoints{{0, 0, 0}, {0, 3, 0}}})
+    for (const Waypoints &w :
+         {Waypoints{{0, 0, 0}}, Waypoints{{0, 0, 0}, {0.1, 0, 0}}, Waypoints{{0, 0, 0}, {0, 3, 0}}})
         for (const Eigen::Vector3d &v0 : {Eigen::Vector3d(2, 0, 0), Eigen::Vector3d(0, 2, 2), Eigen::Vector3d(0, 0, 0)})
         {
             auto tr = tp.compute(w, v0, 0.0, 3.0);

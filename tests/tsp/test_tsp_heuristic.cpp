@@ -64,10 +64,7 @@ namespace
             sum += gap, worst = std::max(worst, gap), ++count;
             optimal += gap < 1e-9;
         }
-        double mean() const
-        {
-            return sum / count;
-        }
+        double mean() const { return sum / count; }
     };
 
     void report(const char *what, const GapStats &s)

@@ -73,7 +73,8 @@ namespace ompl_scope::fixtures
         /** \brief Planning context at vehicle state s (with the ESDF). */
         PlanningContext context(const VehicleState &s)
         {
-            return PlanningContext{problem, map, frontier, &esdf, *checker, blacklist, camera, changes, s, timer, 0.0, nullptr};
+            return PlanningContext{problem, map,     frontier, &esdf, *checker, blacklist,
+                                   camera,  changes, s,        timer, 0.0,      nullptr};
         }
     };
 }  // namespace ompl_scope::fixtures

@@ -19,11 +19,13 @@ TEST(WorkerPool, PartsAreContiguousInOrderAndCoverTheRange)
         {
             std::vector<std::pair<std::size_t, std::size_t>> parts(threads, {0, 0});
             std::vector<int> hits(n, 0);
-            pool.parallelFor(n, [&](unsigned p, std::size_t b, std::size_t e) {
-                parts[p] = {b, e};
-                for (std::size_t i = b; i < e; ++i)
-                    ++hits[i];  // each part owns its slice: no two parts write the same slot
-            });
+            pool.parallelFor(n,
+                             [&](unsigned p, std::size_t b, std::size_t e)
+                             {
+                                 parts[p] = {b, e};
+                                 for (std::size_t i = b; i < e; ++i)
+                                     ++hits[i];  // each part owns its slice: no two parts write the same slot
+                             });
             for (std::size_t i = 0; i < n; ++i)
                 EXPECT_EQ(hits[i], 1) << "n " << n << " i " << i;
             std::size_t next = 0;
@@ -52,16 +54,19 @@ TEST(WorkerPool, AnErrorInAPartReachesTheCaller)
 {
     WorkerPool pool(2);
     EXPECT_THROW(pool.parallelFor(10,
-                                  [](unsigned p, std::size_t, std::size_t) {
+                                  [](unsigned p, std::size_t, std::size_t)
+                                  {
                                       if (p == 1)
                                           throw std::runtime_error("part 1");
                                   }),
                  std::runtime_error);
     // And the pool still works afterwards.
     int sum = 0;
-    pool.parallelFor(2, [&](unsigned p, std::size_t, std::size_t) {
-        if (p == 0)
-            sum += 1;
-    });
+    pool.parallelFor(2,
+                     [&](unsigned p, std::size_t, std::size_t)
+                     {
+                         if (p == 0)
+                             sum += 1;
+                     });
     EXPECT_EQ(sum, 1);
 }

@@ -59,7 +59,8 @@ TEST(FclTruth, GridVoxelContactDistance)
             EXPECT_FALSE(model->sphereCollides(centre + dir * (half + r + 0.005), r)) << a << s;
         }
     // Towards a corner: the corner is at distance |p - corner|.
-    const Eigen::Vector3d corner = centre + Eigen::Vector3d::Constant(half), diag = Eigen::Vector3d::Ones().normalized();
+    const Eigen::Vector3d corner = centre + Eigen::Vector3d::Constant(half),
+                          diag = Eigen::Vector3d::Ones().normalized();
     EXPECT_TRUE(model->sphereCollides(corner + diag * (r - 0.005), r));
     EXPECT_FALSE(model->sphereCollides(corner + diag * (r + 0.005), r));
     // A neighbouring free voxel's centre with a small sphere.

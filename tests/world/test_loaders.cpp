@@ -2,10 +2,10 @@
 #include "ompl_scope/util/Error.h"
 #include "ompl_scope/world/Loaders.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
 #include <octomap/ColorOcTree.h>
 #include <octomap/OcTree.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <cstring>
@@ -143,10 +143,11 @@ TEST(Loaders, EpeeTransformPutsScenesZUp)
 TEST(Loaders, AsciiStl)
 {
     const std::string p = tmpPath("two.stl");
-    writeFile(p, "solid two\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
-                 "   vertex 1 1 0\n  endloop\n endfacet\n"
-                 " FACET NORMAL nan nan nan\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n"
-                 "   vertex 0 1 0.5e0\n  endloop\n endfacet\nendsolid two\n");
+    writeFile(p,
+              "solid two\n facet normal 0 0 1\n  outer loop\n   vertex 0 0 0\n   vertex 1 0 0\n"
+              "   vertex 1 1 0\n  endloop\n endfacet\n"
+              " FACET NORMAL nan nan nan\n  outer loop\n   vertex 0 0 0\n   vertex 1 1 0\n"
+              "   vertex 0 1 0.5e0\n  endloop\n endfacet\nendsolid two\n");
     const TriangleMesh m = loadStl(p);
     ASSERT_EQ(m.triangles.size(), 2u);
     EXPECT_EQ(m.vertices.size(), 4u);  // shared corners merged
@@ -174,35 +175,43 @@ TEST(Loaders, BadStl)
     ASSERT_GT(office.size(), 1000u);
     const std::string trunc = tmpPath("truncated.stl");
     writeFile(trunc, office.substr(0, office.size() - 7));
-    expectInputError(trunc, [&] { loadStl(trunc); }, "truncated");
+    expectInputError(
+        trunc, [&] { loadStl(trunc); }, "truncated");
 
     std::string nan = office;
     const float q = std::numeric_limits<float>::quiet_NaN();
     std::memcpy(&nan[84 + 50 * 3 + 12 + 4], &q, 4);
     const std::string nanPath = tmpPath("nan.stl");
     writeFile(nanPath, nan);
-    expectInputError(nanPath, [&] { loadStl(nanPath); }, "triangle 3");
+    expectInputError(
+        nanPath, [&] { loadStl(nanPath); }, "triangle 3");
 
     std::string empty = office.substr(0, 84);
     std::memset(&empty[80], 0, 4);
     const std::string emptyPath = tmpPath("empty.stl");
     writeFile(emptyPath, empty);
-    expectInputError(emptyPath, [&] { loadStl(emptyPath); }, "no triangles");
+    expectInputError(
+        emptyPath, [&] { loadStl(emptyPath); }, "no triangles");
 
     const std::string tok = tmpPath("badtoken.stl");
     writeFile(tok, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 zero\n");
-    expectInputError(tok, [&] { loadStl(tok); }, "line 5");
+    expectInputError(
+        tok, [&] { loadStl(tok); }, "line 5");
     const std::string inf = tmpPath("inf.stl");
     writeFile(inf, "solid x\nfacet normal 0 0 1\nouter loop\nvertex 0 0 0\nvertex 1 0 inf\n");
-    expectInputError(inf, [&] { loadStl(inf); }, "NaN or infinite");
+    expectInputError(
+        inf, [&] { loadStl(inf); }, "NaN or infinite");
     const std::string unterminated = tmpPath("unterminated.stl");
     writeFile(unterminated, "solid x\n");
-    expectInputError(unterminated, [&] { loadStl(unterminated); }, "end of file");
+    expectInputError(
+        unterminated, [&] { loadStl(unterminated); }, "end of file");
     const std::string junk = tmpPath("junk.stl");
     writeFile(junk, "hello world\n");
-    expectInputError(junk, [&] { loadStl(junk); }, "not an STL");
+    expectInputError(
+        junk, [&] { loadStl(junk); }, "not an STL");
     const std::string missing = tmpPath("does_not_exist.stl");
-    expectInputError(missing, [&] { loadStl(missing); }, "cannot open");
+    expectInputError(
+        missing, [&] { loadStl(missing); }, "cannot open");
 }
 
 namespace
@@ -233,8 +242,9 @@ TEST(Loaders, BinaryPcdSkipsOtherFields)
     EXPECT_EQ(pts[1], Eigen::Vector3d(2.5, -2.25, (double)0.2f));
 
     const std::string a = tmpPath("cloud_ascii.pcd");
-    writeFile(a, std::string(kPcdHead) + "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\n"
-                                         "POINTS 2\nDATA ascii\n1 2 3 99\n\n4.5 5 6e-1 nan\n");
+    writeFile(a, std::string(kPcdHead) +
+                     "FIELDS x y z rgb\nSIZE 4 4 4 4\nTYPE F F F U\nWIDTH 2\nHEIGHT 1\n"
+                     "POINTS 2\nDATA ascii\n1 2 3 99\n\n4.5 5 6e-1 nan\n");
     const auto ap = loadPcd(a);
     ASSERT_EQ(ap.size(), 2u);
     EXPECT_EQ(ap[1], Eigen::Vector3d(4.5, 5, (double)0.6f));
@@ -261,37 +271,47 @@ TEST(Loaders, BadPcd)
     {
         const std::string p = tmpPath(c.name);
         writeFile(p, head + c.body);
-        expectInputError(p, [&] { loadPcd(p); }, c.fragment);
+        expectInputError(
+            p, [&] { loadPcd(p); }, c.fragment);
     }
     const std::string noz = tmpPath("noz.pcd");
     writeFile(noz, std::string(kPcdHead) + "FIELDS x y\nSIZE 4 4\nTYPE F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2\n");
-    expectInputError(noz, [&] { loadPcd(noz); }, "no 'z' field");
+    expectInputError(
+        noz, [&] { loadPcd(noz); }, "no 'z' field");
     const std::string dbl = tmpPath("double.pcd");
-    writeFile(dbl, std::string(kPcdHead) + "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
-    expectInputError(dbl, [&] { loadPcd(dbl); }, "SIZE 4");
+    writeFile(dbl,
+              std::string(kPcdHead) + "FIELDS x y z\nSIZE 8 8 8\nTYPE F F F\nWIDTH 1\nPOINTS 1\nDATA ascii\n1 2 3\n");
+    expectInputError(
+        dbl, [&] { loadPcd(dbl); }, "SIZE 4");
     const std::string stl = mapPath("complex_office.stl");  // wrong header: not a PCD at all
     expectInputError(stl, [&] { loadPcd(stl); });
     const std::string missing = tmpPath("missing.pcd");
-    expectInputError(missing, [&] { loadPcd(missing); }, "cannot open");
+    expectInputError(
+        missing, [&] { loadPcd(missing); }, "cannot open");
 }
 
 TEST(Loaders, EpeeTransformErrors)
 {
     const std::string bad = tmpPath("bad_tf.yaml");
     writeFile(bad, "map_config:\n  T_m_w:\n  - [1, 0, 0]\n  - [0, 1, 0, 0]\n");
-    expectInputError(bad, [&] { loadEpeeTransform(bad); }, "map_config.T_m_w");
+    expectInputError(
+        bad, [&] { loadEpeeTransform(bad); }, "map_config.T_m_w");
     const std::string skew = tmpPath("skew_tf.yaml");
     writeFile(skew, "map_config:\n  T_m_w: [[2,0,0,0],[0,1,0,0],[0,0,1,0],[0,0,0,1]]\n");
-    expectInputError(skew, [&] { loadEpeeTransform(skew); }, "rotation");
+    expectInputError(
+        skew, [&] { loadEpeeTransform(skew); }, "rotation");
     const std::string scale = tmpPath("bad_scale.yaml");
     writeFile(scale, "map_config:\n  scale: big\n");
-    expectInputError(scale, [&] { loadEpeeTransform(scale); }, "map_config.scale");
+    expectInputError(
+        scale, [&] { loadEpeeTransform(scale); }, "map_config.scale");
     const std::string nocfg = tmpPath("no_cfg.yaml");
     writeFile(nocfg, "other: 1\n");
-    expectInputError(nocfg, [&] { loadEpeeTransform(nocfg); }, "map_config");
+    expectInputError(
+        nocfg, [&] { loadEpeeTransform(nocfg); }, "map_config");
     const std::string syntax = tmpPath("syntax.yaml");
     writeFile(syntax, "map_config: [unclosed\n");
-    expectInputError(syntax, [&] { loadEpeeTransform(syntax); }, "invalid YAML");
+    expectInputError(
+        syntax, [&] { loadEpeeTransform(syntax); }, "invalid YAML");
 
     SceneTransform tf;  // p_world = R^T (scale p_mesh - t)
     tf.T_m_w << 0, -1, 0, 15.5, 0, 0, 1, 0.5, -1, 0, 0, 15.5, 0, 0, 0, 1;
@@ -320,10 +340,12 @@ TEST(Loaders, Octomap)
     octomap::ColorOcTree ctree(0.1);
     ctree.updateNode(octomap::point3d(0, 0, 0), true);
     ASSERT_TRUE(ctree.write(color));
-    expectInputError(color, [&] { loadOctomap(color); }, "expected OcTree");
+    expectInputError(
+        color, [&] { loadOctomap(color); }, "expected OcTree");
     const std::string junk = tmpPath("junk.bt");
     writeFile(junk, "not an octree");
     expectInputError(junk, [&] { loadOctomap(junk); });
     const std::string missing = tmpPath("missing.ot");
-    expectInputError(missing, [&] { loadOctomap(missing); }, "cannot open");
+    expectInputError(
+        missing, [&] { loadOctomap(missing); }, "cannot open");
 }

@@ -21,7 +21,8 @@ namespace
         {
             const Cell c = grid.geometry().cellOfIndex(i);
             const bool inCube = (c.x() >= 20 && c.x() <= 29 && c.y() >= 20 && c.y() <= 29 && c.z() >= 5 && c.z() <= 14);
-            const bool cubeFace = inCube && (c.x() == 20 || c.x() == 29 || c.y() == 20 || c.y() == 29 || c.z() == 5 || c.z() == 14);
+            const bool cubeFace =
+                inCube && (c.x() == 20 || c.x() == 29 || c.y() == 20 || c.y() == 29 || c.z() == 5 || c.z() == 14);
             if (cubeFace)
                 grid.setOccupied(c);
         }
@@ -86,7 +87,8 @@ TEST(Observability, VerticalFieldOfViewAndViewpointBoxLimitWhatIsSeen)
 TEST(Observability, BlockedStartSeesNothing)
 {
     const TruthGrid grid = hallWithSealedCube();
-    const ObservabilityReport r = analyseObservability(grid, grid.geometry().bounds(), Eigen::Vector3d(2.05, 2.5, 1.0));  // in a cube face
+    const ObservabilityReport r =
+        analyseObservability(grid, grid.geometry().bounds(), Eigen::Vector3d(2.05, 2.5, 1.0));  // in a cube face
     EXPECT_EQ(r.viewpoints, 0u);
     EXPECT_EQ(r.observable_m3, 0.0);
     EXPECT_EQ(r.reachable_free_m3, 0.0);

@@ -1,10 +1,10 @@
 /* Tests of the truth grid: voxelisation, dilation, ray-proofness, reachable free volume. */
 #include "ompl_scope/world/Loaders.h"
-#include "ompl_scope/world/Scene.h"
 #include "ompl_scope/world/Observability.h"
+#include "ompl_scope/world/Scene.h"
 
-#include <Eigen/Geometry>
 #include <gtest/gtest.h>
+#include <Eigen/Geometry>
 
 #include <cmath>
 #include <filesystem>
@@ -198,9 +198,11 @@ TEST(Voxelize, SharedMeshesConservative)
         voxelizeMesh(m, grid);
         // The floor top (z = 0; a 0.2 m step under the maze start) lies on a cell boundary and goes
         // to the cell below it, inside the slab: looking down, the first occupied cell starts there.
-        const Eigen::Vector3d start = stem == "complex_office" ? Eigen::Vector3d(0.5, -0.5, 1.0) : Eigen::Vector3d(0, 0, 1);
+        const Eigen::Vector3d start =
+            stem == "complex_office" ? Eigen::Vector3d(0.5, -0.5, 1.0) : Eigen::Vector3d(0, 0, 1);
         EXPECT_FALSE(grid.occupiedAt(start));
-        EXPECT_NEAR(ddaFirstHit(grid, start, -Eigen::Vector3d::UnitZ(), 5.0), stem == "complex_office" ? 1.0 : 0.8, 1e-9);
+        EXPECT_NEAR(ddaFirstHit(grid, start, -Eigen::Vector3d::UnitZ(), 5.0), stem == "complex_office" ? 1.0 : 0.8,
+                    1e-9);
         EXPECT_TRUE(grid.occupiedAt(Eigen::Vector3d(start.x(), start.y(), -0.45)));  // slab bottom
 
         // Every ray's DDA stops no later than its exact hit on the mesh (up to 1 mm: the
@@ -215,8 +217,8 @@ TEST(Voxelize, SharedMeshesConservative)
             {
                 ++late;
                 const Eigen::Vector3d q = start + exact * d;
-                std::printf("late ray %.4f %.4f %.4f exact %.4f at %.4f %.4f %.4f dda %.4f\n", d.x(), d.y(), d.z(), exact,
-                            q.x(), q.y(), q.z(), dda);
+                std::printf("late ray %.4f %.4f %.4f exact %.4f at %.4f %.4f %.4f dda %.4f\n", d.x(), d.y(), d.z(),
+                            exact, q.x(), q.y(), q.z(), dda);
             }
         }
         EXPECT_GT(hits, 1000);  // no ceiling: rays up leave
@@ -226,7 +228,8 @@ TEST(Voxelize, SharedMeshesConservative)
         const double half = stem == "complex_office" ? 15.5 : 17.5;
         const double all = reachableFreeVolume(grid, grid.geometry().bounds(), start, 0.0);
         const double inside = reachableFreeVolume(grid, box(-half, -half, -1, half, half, 3), start, 0.0);
-        const double task = reachableFreeVolume(grid, box(-half + 0.5, -half + 0.5, 0, half - 0.5, half - 0.5, 2), start, 0.0);
+        const double task =
+            reachableFreeVolume(grid, box(-half + 0.5, -half + 0.5, 0, half - 0.5, half - 0.5, 2), start, 0.0);
         std::printf("[ volume ] %s reachable free: %.1f m^3 (task box %.1f m^3, clearance 0.2: %.1f)\n", stem.c_str(),
                     all, task,
                     reachableFreeVolume(grid, box(-half + 0.5, -half + 0.5, 0, half - 0.5, half - 0.5, 2), start, 0.2));
@@ -244,7 +247,8 @@ TEST(Voxelize, DarpaTunnelHasNoLeakAfterDilation)
     const Box3 task = box(-23, -3, -1, 19, 17, 3);
     // Rays (5 m) that leave the box through its x or y faces (xy = true: through a tunnel wall)
     // or through its z faces (the map's z range: through the floor or ceiling) without a hit.
-    auto escapes = [&](const TruthGrid &g, bool xy) {
+    auto escapes = [&](const TruthGrid &g, bool xy)
+    {
         int n = 0;
         for (const Eigen::Vector3d &d : sphereDirections(10000))
         {
@@ -261,8 +265,10 @@ TEST(Voxelize, DarpaTunnelHasNoLeakAfterDilation)
         }
         return n;
     };
-    std::printf("[ tunnel ] %zu points, %zu voxels; rays escaping before dilation: %d through walls, %d through "
-                "floor/ceiling\n", pts.size(), grid.countOccupied(), escapes(grid, true), escapes(grid, false));
+    std::printf(
+        "[ tunnel ] %zu points, %zu voxels; rays escaping before dilation: %d through walls, %d through "
+        "floor/ceiling\n",
+        pts.size(), grid.countOccupied(), escapes(grid, true), escapes(grid, false));
     grid.dilate(1);
     EXPECT_EQ(escapes(grid, true), 0);
     // Not asserted: a gap in the cloud's floor ~0.2 m beside the start's foot lets near-vertical rays out.

@@ -63,7 +63,10 @@ namespace ompl_scope
             int line() const { return tokLine_; }
 
         private:
-            static bool isSpace(char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+            static bool isSpace(char c)
+            {
+                return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v';
+            }
             const std::string &s_;
             std::size_t pos_;
             std::size_t end_;

@@ -2,7 +2,7 @@
 #pragma once
 
 #include "ompl_scope/collision/MapValidityChecker.h"
-#include "ompl_scope/planners/FalconCost.h"
+#include "ompl_scope/planners/falcon/FalconCost.h"
 #include "ompl_scope/trajectory/PathSearch.h"
 
 #include <optional>

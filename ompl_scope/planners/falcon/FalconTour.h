@@ -2,9 +2,9 @@
 #pragma once
 
 #include "ompl_scope/frontier/Frontier.h"
-#include "ompl_scope/planners/FalconPaths.h"
-#include "ompl_scope/planners/FalconZones.h"
 #include "ompl_scope/planners/PlanningContext.h"
+#include "ompl_scope/planners/falcon/FalconPaths.h"
+#include "ompl_scope/planners/falcon/FalconZones.h"
 #include "ompl_scope/tsp/Solver.h"
 
 #include <vector>

@@ -1,7 +1,7 @@
 /* ompl_scope: FAEP (Zhao et al. 2023), a FUEL fork with first-leg priorities and a two-stage yaw. */
 #pragma once
 
-#include "ompl_scope/planners/FuelPlanner.h"
+#include "ompl_scope/planners/fuel/FuelPlanner.h"
 
 #include <unordered_map>
 

@@ -28,9 +28,11 @@ namespace ompl_scope
         is seen from the vehicle (at most 3 skipped); with trim, the candidate node is dropped when
         the viewpoint is seen from the node before it (seesViewpoint(i)), and a last remaining node
         when the vehicle sees the viewpoint. */
-    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n, const std::function<bool(std::size_t)> &seenFromVehicle,
+    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n,
+                                                       const std::function<bool(std::size_t)> &seenFromVehicle,
                                                        const std::function<bool(std::size_t)> &seesViewpoint,
-                                                       const std::function<bool()> &viewpointSeenFromVehicle, bool trim);
+                                                       const std::function<bool()> &viewpointSeenFromVehicle,
+                                                       bool trim);
 
     /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive;
         with len (one entry per viewpoint), a leg is max(straight line, len[j]) long: a lower bound
@@ -41,8 +43,8 @@ namespace ompl_scope
     /** \brief Second leg of a two-viewpoint sequence: for each viewpoint i, the time on to the nearest
         other one (straight line at vMax plus t_init for turning from the unit arrival direction
         arrive[i] flown at vMax); 0 when there is no other. */
-    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
-                                          double vMax, double aMax);
+    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp,
+                                          const std::vector<Eigen::Vector3d> &arrive, double vMax, double aMax);
 
     /** \brief Shortest time from pts[from] on through every other point (any order, an open path):
         each leg at vMax along the straight line plus t_init for turning onto it, the first from the
@@ -273,7 +275,7 @@ namespace ompl_scope
         std::size_t bestOfSequence(const PlanningContext &ctx, std::vector<Candidate> &cands,
                                    const std::vector<Eigen::Vector3d> &vps, const std::vector<Eigen::Vector3d> &arrive,
                                    const std::vector<std::size_t> &costed, std::size_t best) const;
-                double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
+        double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
         PlanResult fallback(const PlanningContext &ctx);
         PlanResult emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
                         const std::vector<int> &activated);
@@ -288,7 +290,7 @@ namespace ompl_scope
         double goalKeepRadius_{0.0};  // off: 0.5 (nearest frontier's) halved the goal changes but did not pay (README)
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
-        bool trimRoute_{true};    // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
+        bool trimRoute_{true};   // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{1.0};  // with sequence_length 4: 20 seeds, faster on every scene (ScopePlanner.md)
         bool lookaheadGraph_{false};
         int sequenceLength_{4};

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FalconCost.h"
+#include "ompl_scope/planners/falcon/FalconCost.h"
 
 #include <algorithm>
 #include <cmath>

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/OraclePlanner.h"
+#include "ompl_scope/planners/oracle/OraclePlanner.h"
 
 #include "ompl_scope/sensing/DepthCamera.h"
 #include "ompl_scope/tsp/Solver.h"
@@ -13,7 +13,10 @@ namespace ompl_scope
     namespace
     {
         constexpr double kPi = 3.14159265358979323846;
-        double yawDiff(double a, double b) { return std::abs(std::remainder(a - b, 2.0 * kPi)); }
+        double yawDiff(double a, double b)
+        {
+            return std::abs(std::remainder(a - b, 2.0 * kPi));
+        }
     }  // namespace
 
     OraclePlanner::OraclePlanner(const ompl::base::SpaceInformationPtr &si) : ExplorationPlanner(si, "oracle")
@@ -21,8 +24,8 @@ namespace ompl_scope
         declareParam<double>("viewpoint_spacing", this, &OraclePlanner::setViewpointSpacing,
                              &OraclePlanner::getViewpointSpacing, "0.4:0.1:4.0");
         declareParam<int>("yaw_count", this, &OraclePlanner::setYawCount, &OraclePlanner::getYawCount, "1:1:16");
-        declareParam<double>("cover_fraction", this, &OraclePlanner::setCoverFraction,
-                             &OraclePlanner::getCoverFraction, "0.5:0.01:1.0");
+        declareParam<double>("cover_fraction", this, &OraclePlanner::setCoverFraction, &OraclePlanner::getCoverFraction,
+                             "0.5:0.01:1.0");
         declareParam<int>("min_gain", this, &OraclePlanner::setMinGain, &OraclePlanner::getMinGain, "0:1:1000");
         declareParam<double>("margin", this, &OraclePlanner::setMargin, &OraclePlanner::getMargin, "0.0:0.05:1.0");
     }
@@ -102,7 +105,8 @@ namespace ompl_scope
             hi[a] = (int)std::floor((tb.max[a] - s[a]) / h);
         }
         const Eigen::Vector3i dim = hi - lo + Eigen::Vector3i::Ones();
-        auto lin = [&](const Eigen::Vector3i &i) { return ((i.z() - lo.z()) * dim.y() + (i.y() - lo.y())) * dim.x() + (i.x() - lo.x()); };
+        auto lin = [&](const Eigen::Vector3i &i)
+        { return ((i.z() - lo.z()) * dim.y() + (i.y() - lo.y())) * dim.x() + (i.x() - lo.x()); };
         std::vector<int> id((std::size_t)dim.prod(), -1);
         std::vector<Eigen::Vector3i> ijk;
         for (int z = lo.z(); z <= hi.z(); ++z)
@@ -123,7 +127,8 @@ namespace ompl_scope
                     for (int dx = -1; dx <= 1; ++dx)
                     {
                         const Eigen::Vector3i m = ijk[n] + Eigen::Vector3i(dx, dy, dz);
-                        if ((dx == 0 && dy == 0 && dz == 0) || (m.array() < lo.array()).any() || (m.array() > hi.array()).any())
+                        if ((dx == 0 && dy == 0 && dz == 0) || (m.array() < lo.array()).any() ||
+                            (m.array() > hi.array()).any())
                             continue;
                         const int j = id[lin(m)];
                         if (j > (int)n && truthSegment(truth, nodes_[n], nodes_[j]))
@@ -136,7 +141,8 @@ namespace ompl_scope
         const int startNode = id[lin({0, 0, 0})] >= 0 ? id[lin({0, 0, 0})] : nearestNode(ctx, s);
         if (startNode < 0)
             return;
-        auto dijkstra = [&](int src, std::vector<double> &dist, std::vector<int> &pred) {
+        auto dijkstra = [&](int src, std::vector<double> &dist, std::vector<int> &pred)
+        {
             dist.assign(nodes_.size(), 1e18);
             pred.assign(nodes_.size(), -2);
             using QE = std::pair<double, int>;
@@ -188,14 +194,17 @@ namespace ompl_scope
                 Cand c{(int)n, std::remainder(pb.start_yaw + 2.0 * kPi * k / yaws_, 2.0 * kPi), {}};
                 const DepthFrame f = cam.capture(truth, nodes_[n], c.yaw);
                 for (std::size_t r = 0; r < f.ends.size(); ++r)
-                    traverseCells(g, f.origin, f.ends[r].cast<double>(), [&](const Cell &cell) {
-                        if ((cell.array() >= tc.min.array()).all() && (cell.array() <= tc.max.array()).all())
+                    traverseCells(
+                        g, f.origin, f.ends[r].cast<double>(),
+                        [&](const Cell &cell)
                         {
-                            const Eigen::Vector3i b = (cell - tc.min) / 2;
-                            c.blocks.push_back((std::uint32_t)((b.z() * bdim.y() + b.y()) * bdim.x() + b.x()));
-                        }
-                        return true;
-                    });
+                            if ((cell.array() >= tc.min.array()).all() && (cell.array() <= tc.max.array()).all())
+                            {
+                                const Eigen::Vector3i b = (cell - tc.min) / 2;
+                                c.blocks.push_back((std::uint32_t)((b.z() * bdim.y() + b.y()) * bdim.x() + b.x()));
+                            }
+                            return true;
+                        });
                 std::sort(c.blocks.begin(), c.blocks.end());
                 c.blocks.erase(std::unique(c.blocks.begin(), c.blocks.end()), c.blocks.end());
                 if (!c.blocks.empty())

@@ -106,8 +106,8 @@ namespace ompl_scope
         struct CellData
         {
             Box3 box;
-            Cell v0, n;               // first sample voxel, samples per axis
-            std::vector<int> label;   // per sample: zone id or -1
+            Cell v0, n;              // first sample voxel, samples per axis
+            std::vector<int> label;  // per sample: zone id or -1
         };
         void labelCell(int c);
         void connect(int c, int d);

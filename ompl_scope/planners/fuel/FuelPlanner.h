@@ -2,7 +2,7 @@
 #pragma once
 
 #include "ompl_scope/planners/ExplorationPlanner.h"
-#include "ompl_scope/planners/FuelFrontierInfo.h"
+#include "ompl_scope/planners/fuel/FuelFrontierInfo.h"
 
 #include <string>
 #include <vector>

@@ -1,4 +1,4 @@
-#include "ompl_scope/sim/RunOutputs.h"
+#include "harness/RunOutputs.h"
 
 #include "ompl_scope/util/AtomicFile.h"
 
@@ -126,27 +126,33 @@ namespace ompl_scope
         return o.str();
     }
 
-    void writeRunOutputs(const std::string &dir, const RunInfo &info, const ExplorationResult &r,
-                         const Simulator &sim, const ExplorationPlanner &planner)
+    void writeRunOutputs(const std::string &dir, const RunInfo &info, const ExplorationResult &r, const Simulator &sim,
+                         const ExplorationPlanner &planner)
     {
         std::filesystem::create_directories(dir);
-        writeFileAtomically(dir + "/trajectory.csv", [&](std::ostream &os) {
-            os << "t,x,y,z,yaw,vx,vy,vz\n" << std::fixed << std::setprecision(4);
-            for (const auto &s : r.trajectory)
-                os << s.t << ',' << s.p.x() << ',' << s.p.y() << ',' << s.p.z() << ',' << s.yaw << ',' << s.v.x()
-                   << ',' << s.v.y() << ',' << s.v.z() << '\n';
-        });
-        writeFileAtomically(dir + "/coverage.csv", [&](std::ostream &os) {
-            os << "t,coverage_m3\n" << std::fixed << std::setprecision(4);
-            for (const auto &c : r.coverage)
-                os << c.first << ',' << c.second << '\n';
-        });
-        writeFileAtomically(dir + "/goals.csv", [&](std::ostream &os) {
-            os << "t,x,y,z,yaw,built,path_m,hint\n" << std::fixed << std::setprecision(4);
-            for (const auto &g : r.goals)
-                os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw << ',' << (g.built ? 1 : 0)
-                   << ',' << g.path_m << ',' << g.hint << '\n';
-        });
+        writeFileAtomically(dir + "/trajectory.csv",
+                            [&](std::ostream &os)
+                            {
+                                os << "t,x,y,z,yaw,vx,vy,vz\n" << std::fixed << std::setprecision(4);
+                                for (const auto &s : r.trajectory)
+                                    os << s.t << ',' << s.p.x() << ',' << s.p.y() << ',' << s.p.z() << ',' << s.yaw
+                                       << ',' << s.v.x() << ',' << s.v.y() << ',' << s.v.z() << '\n';
+                            });
+        writeFileAtomically(dir + "/coverage.csv",
+                            [&](std::ostream &os)
+                            {
+                                os << "t,coverage_m3\n" << std::fixed << std::setprecision(4);
+                                for (const auto &c : r.coverage)
+                                    os << c.first << ',' << c.second << '\n';
+                            });
+        writeFileAtomically(dir + "/goals.csv",
+                            [&](std::ostream &os)
+                            {
+                                os << "t,x,y,z,yaw,built,path_m,hint\n" << std::fixed << std::setprecision(4);
+                                for (const auto &g : r.goals)
+                                    os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw
+                                       << ',' << (g.built ? 1 : 0) << ',' << g.path_m << ',' << g.hint << '\n';
+                            });
         sim.mirror().writeBinary(dir + "/map.bt");
         writeFileAtomically(dir + "/map_topdown.pgm", [&](std::ostream &os) { writeTopDown(os, sim.map()); });
         planner.writeOutputs(dir);

@@ -2,8 +2,8 @@
 #pragma once
 
 #include "ompl_scope/planners/ExplorationPlanner.h"
-#include "ompl_scope/planners/FalconTour.h"
-#include "ompl_scope/planners/FalconZones.h"
+#include "ompl_scope/planners/falcon/FalconTour.h"
+#include "ompl_scope/planners/falcon/FalconZones.h"
 
 #include <memory>
 
@@ -126,7 +126,8 @@ namespace ompl_scope
         };
         bool keepCurrent(const PlanningContext &ctx) const;
         std::vector<FalconFrontier> frontiers(const PlanningContext &ctx, int keepTarget) const;
-        PlanResult finish(const PlanningContext &ctx, FalconPaths &paths, const FrontierCluster &c, const Viewpoint &vp);
+        PlanResult finish(const PlanningContext &ctx, FalconPaths &paths, const FrontierCluster &c,
+                          const Viewpoint &vp);
 
         FalconZoneConfig zoneCfg_;
         FalconTourConfig tourCfg_;

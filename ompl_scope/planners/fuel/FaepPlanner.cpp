@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FaepPlanner.h"
+#include "ompl_scope/planners/fuel/FaepPlanner.h"
 
 #include "ompl_scope/trajectory/Trajectory.h"
 
@@ -83,8 +83,8 @@ namespace ompl_scope
         return false;
     }
 
-    double FaepPlanner::firstLegExtra(const PlanningContext &ctx, const FuelFrontierInfo::Entry &e,
-                                      const Viewpoint &vp, double /*L*/)
+    double FaepPlanner::firstLegExtra(const PlanningContext &ctx, const FuelFrontierInfo::Entry &e, const Viewpoint &vp,
+                                      double /*L*/)
     {
         const VehicleState &s = ctx.state;
         const Box3 &box = ctx.problem.task_box;
@@ -94,7 +94,9 @@ namespace ompl_scope
         const double dist = (s.position - vp.position).norm();
         // Clusters near a side (or a corner) of the box and near the vehicle come first.
         if ((minX < 4 || minY < 4) && dist < 3)
-            edge -= (edge == minX ? 0.5 * (box.max.y() - box.min.y()) - minY : 0.5 * (box.max.x() - box.min.x()) - minX) * 3.0;
+            edge -=
+                (edge == minX ? 0.5 * (box.max.y() - box.min.y()) - minY : 0.5 * (box.max.x() - box.min.x()) - minX) *
+                3.0;
         if (minX < 4 && minY < 4 && dist < 3)
             edge -= 20;
         if (dist > 3 && dist < 8 && edge > 5)
@@ -108,7 +110,8 @@ namespace ompl_scope
         // FAEP measures this angle from the viewpoint back to the vehicle (as its code does).
         double angle = 0;
         if (s.velocity.norm() > 1e-3 && dist > 1e-6)
-            angle = std::acos(std::clamp((s.position - vp.position).normalized().dot(s.velocity.normalized()), -1.0, 1.0));
+            angle =
+                std::acos(std::clamp((s.position - vp.position).normalized().dot(s.velocity.normalized()), -1.0, 1.0));
         // Small enclosed area: march from the cluster mean away from the viewpoint.
         double preInfo = 5, prePara = 5;
         bool small = false;

@@ -1,6 +1,6 @@
 // SCOPE's region-sequence planner (paper III-D, Algorithm 2), its "w/o RSP" greedy stand-in, and
 // the frontier fallback for frontier the graph does not reach.
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 
 #include "ompl_scope/tsp/Solver.h"
 
@@ -17,7 +17,8 @@ namespace ompl_scope
             return {-1, -1};
         const int n = (int)regs.size() + 1;  // node 0: the vehicle's current node (fixed start)
         tsp::CostMatrix C(n, 0.0);
-        auto minOver = [&](const std::vector<double> &d, const std::vector<int> &ids) {
+        auto minOver = [&](const std::vector<double> &d, const std::vector<int> &ids)
+        {
             double m = inf;
             for (int id : ids)
                 m = std::min(m, d[id]);

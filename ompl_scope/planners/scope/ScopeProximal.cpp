@@ -1,6 +1,6 @@
 // SCOPE's proximal planner (paper III-C): start nodes, candidates within 2 hops, C_pos, PIR,
 // secondary targets for the yaw.
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 
 #include "ompl_scope/planners/FrontierCost.h"
 #include "ompl_scope/planners/GoalHistory.h"
@@ -63,9 +63,8 @@ namespace ompl_scope
         c.node = node;
         c.vp = nullptr;
         const Eigen::Vector3d p = ctx.state.position;
-        auto usable = [&](const Viewpoint &vp) {
-            return !ctx.blacklist.contains(vp.position) && (vp.position - p).norm() >= minGoalDist_;
-        };
+        auto usable = [&](const Viewpoint &vp)
+        { return !ctx.blacklist.contains(vp.position) && (vp.position - p).norm() >= minGoalDist_; };
         for (const auto &cl : assign_->nodes()[node].clusters)
         {
             const FrontierCluster *f = ctx.frontier.find(cl.first);
@@ -89,10 +88,12 @@ namespace ompl_scope
         // turn from the vehicle's velocity), so the goal is not the far side of what it sees.
         const VehicleLimits &lim = ctx.problem.vehicle;
         const double floor = (1.0 - viewpointTolerance_) * c.vp->gain;
-        auto quick = [&](const Viewpoint &vp) {
+        auto quick = [&](const Viewpoint &vp)
+        {
             const Eigen::Vector3d d = vp.position - p;
             const double len = d.norm();
-            double q = len < 1e-9 ? 0.0 : len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
+            double q =
+                len < 1e-9 ? 0.0 : len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
             if (yawTime_)
                 q = std::max(q, yawTurnTime(vp.yaw, ctx.state.yaw, lim));
             // Goal stability, as between candidates: near-equal viewpoints must not trade places.
@@ -130,7 +131,8 @@ namespace ompl_scope
         return out;
     }
 
-    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n, const std::function<bool(std::size_t)> &seenFromVehicle,
+    std::pair<std::size_t, std::size_t> scopeRouteSpan(std::size_t n,
+                                                       const std::function<bool(std::size_t)> &seenFromVehicle,
                                                        const std::function<bool(std::size_t)> &seesViewpoint,
                                                        const std::function<bool()> &viewpointSeenFromVehicle, bool trim)
     {
@@ -169,14 +171,16 @@ namespace ompl_scope
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
                             double vMax, double aMax, const std::vector<double> *len)
     {
-        return minOverOthers(vp, i, [&](std::size_t j, const Eigen::Vector3d &d, double straight) {
-            const double L = len != nullptr ? std::max(straight, (*len)[j]) : straight;
-            return L / vMax + scopeInitTime(arrive * vMax, d / straight, vMax, aMax);
-        });
+        return minOverOthers(vp, i,
+                             [&](std::size_t j, const Eigen::Vector3d &d, double straight)
+                             {
+                                 const double L = len != nullptr ? std::max(straight, (*len)[j]) : straight;
+                                 return L / vMax + scopeInitTime(arrive * vMax, d / straight, vMax, aMax);
+                             });
     }
 
-    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp, const std::vector<Eigen::Vector3d> &arrive,
-                                          double vMax, double aMax)
+    std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp,
+                                          const std::vector<Eigen::Vector3d> &arrive, double vMax, double aMax)
     {
         std::vector<double> next(vp.size(), 0.0);
         for (std::size_t i = 0; i < vp.size(); ++i)
@@ -220,7 +224,8 @@ namespace ompl_scope
     {
         const std::vector<int> ids = gs.pathTo(c.node);
         auto pos = [&](std::size_t i) { return graph_->nodes()[ids[i]].position; };
-        auto seen = [&](std::size_t i) {
+        auto seen = [&](std::size_t i)
+        {
             // Candidates share their first nodes: each is tested once per iteration.
             auto it = seenFromStart_.find(ids[i]);
             if (it == seenFromStart_.end())
@@ -289,7 +294,8 @@ namespace ompl_scope
             double b = d.norm() / lim.v_max + std::abs(d.z()) / lim.v_max;
             if (lookahead_ > 0.0 && seqN == 0)
             {
-                const double nearest = minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; });
+                const double nearest =
+                    minOverOthers(vps, i, [](std::size_t, const Eigen::Vector3d &, double len) { return len; });
                 b += lookahead_ * nearest / lim.v_max;
             }
             if (nearGoal(cands[i]) && seqN == 0)
@@ -299,7 +305,7 @@ namespace ompl_scope
         std::stable_sort(pool.begin(), pool.end(), [&](std::size_t a, std::size_t b) { return bound[a] < bound[b]; });
         std::size_t best = pool.front();
         double bestCost = std::numeric_limits<double>::infinity();
-        std::vector<std::size_t> costed;         // sequence: candidates costed, cheapest first
+        std::vector<std::size_t> costed;  // sequence: candidates costed, cheapest first
         std::vector<Eigen::Vector3d> arrive(cands.size(), Eigen::Vector3d::Zero());
         for (std::size_t i : pool)
         {
@@ -325,16 +331,18 @@ namespace ompl_scope
                 // Keep the n cheapest viewpoints (nodes sharing a cluster offer the same one: it
                 // counts once, by its cheaper route); the search stops once the n-th is below
                 // every bound left.
-                auto same = std::find_if(costed.begin(), costed.end(), [&](std::size_t j) { return cands[j].vp == c.vp; });
+                auto same =
+                    std::find_if(costed.begin(), costed.end(), [&](std::size_t j) { return cands[j].vp == c.vp; });
                 if (same != costed.end())
                 {
                     if (cands[*same].cost <= c.cost)
                         continue;
                     costed.erase(same);
                 }
-                costed.insert(std::upper_bound(costed.begin(), costed.end(), i,
-                                               [&](std::size_t a, std::size_t b) { return cands[a].cost < cands[b].cost; }),
-                              i);
+                costed.insert(
+                    std::upper_bound(costed.begin(), costed.end(), i,
+                                     [&](std::size_t a, std::size_t b) { return cands[a].cost < cands[b].cost; }),
+                    i);
                 if (costed.size() > seqN)
                     costed.pop_back();
                 if (costed.size() == seqN)
@@ -370,8 +378,8 @@ namespace ompl_scope
         return haveGoal_ && (c.vp->position - goal_).norm() < 1.0;
     }
 
-    std::vector<double> ScopePlanner::legsAround(const std::vector<Candidate> &cands, const std::vector<Eigen::Vector3d> &vps,
-                                                 std::size_t i) const
+    std::vector<double> ScopePlanner::legsAround(const std::vector<Candidate> &cands,
+                                                 const std::vector<Eigen::Vector3d> &vps, std::size_t i) const
     {
         // d_skel from candidate i's node, less both viewpoints' offsets from their nodes.
         const double aheadRange = 4.0 * startRange_;  // search radius, and the leg when beyond it
@@ -414,7 +422,8 @@ namespace ompl_scope
         return best;
     }
 
-    double ScopePlanner::refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const
+    double ScopePlanner::refineYaw(const PlanningContext &ctx, const Candidate &c,
+                                   const std::vector<int> &activated) const
     {
         // Secondary targets (activated nodes within one hop of the primary) turn the heading
         // towards where exploration goes next, if the primary frontier stays in view.

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/ScopePlanner.h"
+#include "ompl_scope/planners/scope/ScopePlanner.h"
 
 #include "ompl_scope/collision/StateSpace.h"
 
@@ -50,7 +50,8 @@ namespace ompl_scope
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
         declareParam<bool>("last_leg_search", this, &ScopePlanner::setLastLegSearch, &ScopePlanner::getLastLegSearch,
                            "0,1");
-        declareParam<bool>("secondary_yaw", this, &ScopePlanner::setSecondaryYaw, &ScopePlanner::getSecondaryYaw, "0,1");
+        declareParam<bool>("secondary_yaw", this, &ScopePlanner::setSecondaryYaw, &ScopePlanner::getSecondaryYaw,
+                           "0,1");
         declareParam<bool>("yaw_time", this, &ScopePlanner::setYawTime, &ScopePlanner::getYawTime, "0,1");
         declareParam<double>("viewpoint_tolerance", this, &ScopePlanner::setViewpointTolerance,
                              &ScopePlanner::getViewpointTolerance, "0.0:0.05:0.9");
@@ -104,7 +105,8 @@ namespace ompl_scope
         c.min_clearance = std::max(c.min_clearance, ctx.problem.vehicle.radius + ctx.map.geometry().res);
         const MapValidityChecker *checker = &ctx.checker;
         graph_ = std::make_unique<SkeletonGraph>(
-            *source_, [checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker->segmentFreeInGrid(a, b); },
+            *source_,
+            [checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker->segmentFreeInGrid(a, b); },
             c);
         assign_ = std::make_unique<FrontierAssignment>(ctx.map, assignRange_);
         probeCache_.clear();
@@ -141,7 +143,8 @@ namespace ompl_scope
         probeCache_ = std::move(cache);
         // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source).
         std::map<int, GraphSearch> searches;
-        auto dskel = [&](int a, int b) {
+        auto dskel = [&](int a, int b)
+        {
             auto it = searches.find(a);
             if (it == searches.end())
                 it = searches.emplace(a, graph_->search({{a, 0.0}}, reg_.D_prox)).first;
@@ -193,8 +196,7 @@ namespace ompl_scope
         // default, ScopePlanner.md). A frontier that cannot be cleared keeps its cells, so the
         // vehicle arrives and the frontier stage can retire it; switching targets before arrival
         // would circle such frontier forever.
-        if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() &&
-            !ctx.blacklist.contains(goal_))
+        if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() && !ctx.blacklist.contains(goal_))
         {
             const FrontierCluster *cur = ctx.frontier.find(goalCluster_);
             if (cur == nullptr || cur->viewpoints.empty())
@@ -294,7 +296,8 @@ namespace ompl_scope
             states.push_back(si_->allocState());
             setState(states.back(), n.position, 0.0);
             auto r = regions_.regionOf.find(id);
-            vid[id] = data.addVertex(ob::PlannerDataVertex(states.back(), r == regions_.regionOf.end() ? 0 : r->second + 1));
+            vid[id] =
+                data.addVertex(ob::PlannerDataVertex(states.back(), r == regions_.regionOf.end() ? 0 : r->second + 1));
         }
         for (const auto &kv : vid)
             for (int j : graph_->nodes()[kv.first].adj)

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FuelPlanner.h"
+#include "ompl_scope/planners/fuel/FuelPlanner.h"
 
 #include "ompl_scope/planners/FrontierCost.h"
 #include "ompl_scope/tsp/Solver.h"
@@ -26,14 +26,13 @@ namespace ompl_scope
                              "0.0:0.5:30.0");
         declareParam<int>("top_view_num", this, &FuelPlanner::setTopViewNum, &FuelPlanner::getTopViewNum, "1:1:50");
         declareParam<double>("max_decay", this, &FuelPlanner::setMaxDecay, &FuelPlanner::getMaxDecay, "0.0:0.05:1.0");
-        declareParam<double>("periodic_replan", this, &FuelPlanner::setPeriodicReplan,
-                             &FuelPlanner::getPeriodicReplan, "0.1:0.1:10.0");
+        declareParam<double>("periodic_replan", this, &FuelPlanner::setPeriodicReplan, &FuelPlanner::getPeriodicReplan,
+                             "0.1:0.1:10.0");
         declareParam<double>("covered_fraction", this, &FuelPlanner::setCoveredFraction,
                              &FuelPlanner::getCoveredFraction, "0.0:0.05:1.0");
-        declareParam<double>("astar_step", this, &FuelPlanner::setAstarStep, &FuelPlanner::getAstarStep,
-                             "0.1:0.1:1.0");
-        declareParam<int>("astar_expansions", this, &FuelPlanner::setAstarExpansions,
-                          &FuelPlanner::getAstarExpansions, "10:10:1000000");
+        declareParam<double>("astar_step", this, &FuelPlanner::setAstarStep, &FuelPlanner::getAstarStep, "0.1:0.1:1.0");
+        declareParam<int>("astar_expansions", this, &FuelPlanner::setAstarExpansions, &FuelPlanner::getAstarExpansions,
+                          "10:10:1000000");
         declareParam<double>("astar_weight", this, &FuelPlanner::setAstarWeight, &FuelPlanner::getAstarWeight,
                              "1.0:1.0:100000.0");
         declareParam<double>("cost_yaw_rate", this, &FuelPlanner::setCostYawRate, &FuelPlanner::getCostYawRate,
@@ -120,9 +119,9 @@ namespace ompl_scope
             {
                 const double L = cost.length(s.position, top[i]->position);
                 any = any || L < params_.unreachable;
-                m(0, i + 1) = FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw,
-                                                 params_) +
-                              firstLegExtra(ctx, E[i], *top[i], L);
+                m(0, i + 1) =
+                    FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw, params_) +
+                    firstLegExtra(ctx, E[i], *top[i], L);
                 lo = std::min(lo, m(0, i + 1));
             }
             // Exactly one row-0 arc is in any open tour: a shift keeps the optimum, costs >= 0.
@@ -172,7 +171,8 @@ namespace ompl_scope
 
         char line[256];
         const auto &stg = ctx.timer.stages();
-        auto ms = [&](const char *k) {
+        auto ms = [&](const char *k)
+        {
             auto it = stg.find(k);
             return it == stg.end() ? 0.0 : it->second;
         };
@@ -183,7 +183,8 @@ namespace ompl_scope
         return r;
     }
 
-    FuelPlanner::Refined FuelPlanner::refine(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &tour)
+    FuelPlanner::Refined FuelPlanner::refine(const PlanningContext &ctx, FuelPathCost &cost,
+                                             const std::vector<int> &tour)
     {
         const VehicleState &s = ctx.state;
         const auto &E = fis_.entries();
@@ -269,10 +270,13 @@ namespace ompl_scope
 
     void FuelPlanner::writeOutputs(const std::string &dir) const
     {
-        writeFileAtomically(dir + "/" + getName() + "_iterations.csv", [&](std::ostream &os) {
-            os << "t,clusters,added,removed,pairs,astar,trigger_ms,viewpoints_ms,cost_matrix_ms,tsp_ms,refine_ms\n";
-            for (const auto &l : log_)
-                os << l << '\n';
-        });
+        writeFileAtomically(
+            dir + "/" + getName() + "_iterations.csv",
+            [&](std::ostream &os)
+            {
+                os << "t,clusters,added,removed,pairs,astar,trigger_ms,viewpoints_ms,cost_matrix_ms,tsp_ms,refine_ms\n";
+                for (const auto &l : log_)
+                    os << l << '\n';
+            });
     }
 }  // namespace ompl_scope

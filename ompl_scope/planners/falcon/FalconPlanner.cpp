@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FalconPlanner.h"
+#include "ompl_scope/planners/falcon/FalconPlanner.h"
 
 #include <algorithm>
 #include <chrono>
@@ -214,7 +214,8 @@ namespace ompl_scope
                 FalconPathBudgets rb = budgets;
                 rb.free = (std::size_t)refineExp_;
                 FalconPaths refinePaths(ctx.checker, ctx.map, lim, rb);  // FUEL's 1 ms A* per DAG edge
-                const Viewpoint vp = falconRefine(refinePaths, s, chain, nextCp >= 0 ? &end : nullptr, ctx.blacklist, refineCfg_);
+                const Viewpoint vp =
+                    falconRefine(refinePaths, s, chain, nextCp >= 0 ? &end : nullptr, ctx.blacklist, refineCfg_);
                 r = finish(ctx, paths, *chain[0].cluster, vp);
                 rec.mode = 2;
             }
@@ -227,9 +228,8 @@ namespace ompl_scope
             {
                 // Greedy: the viewpoint that is cheapest to reach plus its distance to the next zone.
                 const Eigen::Vector3d *toward = nextCp >= 0 ? &Z[nextCp].center : nullptr;
-                const auto rest = [&](const FalconFrontier &f) {
-                    return toward ? (f.position() - *toward).norm() / lim.v : 0.0;
-                };
+                const auto rest = [&](const FalconFrontier &f)
+                { return toward ? (f.position() - *toward).norm() / lim.v : 0.0; };
                 std::vector<std::pair<double, int>> order;
                 for (int i = 0; i < (int)fr.size(); ++i)
                     order.emplace_back((fr[i].position() - s.position).norm() / lim.v + rest(fr[i]), i);

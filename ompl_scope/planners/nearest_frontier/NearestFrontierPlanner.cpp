@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/NearestFrontierPlanner.h"
+#include "ompl_scope/planners/nearest_frontier/NearestFrontierPlanner.h"
 
 #include "ompl_scope/planners/FrontierCost.h"
 
@@ -56,7 +56,8 @@ namespace ompl_scope
         double best = 1e18;
         const Candidate *bestC = nullptr;
         Waypoints bestPath;
-        auto pick = [&](FrontierCost &search) {
+        auto pick = [&](FrontierCost &search)
+        {
             for (const auto &c : cands)
             {
                 if (c.bound >= best)

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FalconTour.h"
+#include "ompl_scope/planners/falcon/FalconTour.h"
 
 #include <algorithm>
 #include <cmath>
@@ -50,7 +50,8 @@ namespace ompl_scope
         return m;
     }
 
-    FalconCoveragePath falconCoveragePath(tsp::CostMatrix m, const std::vector<int> &active, const tsp::SolverOptions &opts)
+    FalconCoveragePath falconCoveragePath(tsp::CostMatrix m, const std::vector<int> &active,
+                                          const tsp::SolverOptions &opts)
     {
         FalconCoveragePath cp;
         if (active.empty())
@@ -94,9 +95,10 @@ namespace ompl_scope
             nextCp = z1;
             return {};
         }
-        std::stable_sort(F.begin(), F.end(), [&](int a, int b) {
-            return (fr[a].position() - s.position).squaredNorm() < (fr[b].position() - s.position).squaredNorm();
-        });
+        std::stable_sort(
+            F.begin(), F.end(),
+            [&](int a, int b)
+            { return (fr[a].position() - s.position).squaredNorm() < (fr[b].position() - s.position).squaredNorm(); });
         if ((int)F.size() > cfg.sop_frontiers)
             F.resize(cfg.sop_frontiers);
         const int nf = (int)F.size();
@@ -119,8 +121,8 @@ namespace ompl_scope
             // The yaw at a CP node is its outgoing heading.
             const int zk = cp.zones[k + 1];
             pos[1 + nf + k] = Z[zk].center;
-            const Eigen::Vector3d dir = k + 2 < (int)cp.zones.size() ? Z[cp.zones[k + 2]].center - Z[zk].center
-                                                                    : Z[zk].center - Z[cp.zones[k]].center;
+            const Eigen::Vector3d dir = k + 2 < (int)cp.zones.size() ? Z[cp.zones[k + 2]].center - Z[zk].center :
+                                                                       Z[zk].center - Z[cp.zones[k]].center;
             yaw[1 + nf + k] = std::atan2(dir.y(), dir.x());
         }
         tsp::CostMatrix m(n, 0.0);
@@ -141,7 +143,8 @@ namespace ompl_scope
                     continue;
                 }
                 // Path time is symmetric from rest with a symmetric yaw turn: search once.
-                const double c = enc(paths.cost(pos[i], pos[j], Eigen::Vector3d::Zero(), yaw[i], yaw[j], cfg.unknown_penalty));
+                const double c =
+                    enc(paths.cost(pos[i], pos[j], Eigen::Vector3d::Zero(), yaw[i], yaw[j], cfg.unknown_penalty));
                 m(i, j) = m(j, i) = c;
             }
         std::vector<std::pair<int, int>> prec;
@@ -190,8 +193,9 @@ namespace ompl_scope
         else if (layers.size() > 1)
             layers.back().resize(1);  // FUEL: only the top view of the last cluster
         // Dynamic programming over the layered DAG (Dijkstra on a DAG).
-        const auto edge = [&](const Eigen::Vector3d &a, double ya, const Eigen::Vector3d &b, double yb,
-                              const Eigen::Vector3d &v0) {
+        const auto edge =
+            [&](const Eigen::Vector3d &a, double ya, const Eigen::Vector3d &b, double yb, const Eigen::Vector3d &v0)
+        {
             auto p = paths.free(a, b);
             return p ? paths.time(*p, v0, ya, yb) : 1000.0 + (b - a).norm();
         };
@@ -212,8 +216,8 @@ namespace ompl_scope
                 for (std::size_t i = 0; i < layers[l - 1].size(); ++i)
                 {
                     const Viewpoint &a = layers[l - 1][i], &b = layers[l][j];
-                    const double c = cost[l - 1][i] + edge(a.position, a.yaw, b.position, last ? a.yaw : b.yaw,
-                                                           Eigen::Vector3d::Zero());
+                    const double c = cost[l - 1][i] +
+                                     edge(a.position, a.yaw, b.position, last ? a.yaw : b.yaw, Eigen::Vector3d::Zero());
                     if (c < cost[l][j])
                     {
                         cost[l][j] = c;

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FuelFrontierInfo.h"
+#include "ompl_scope/planners/fuel/FuelFrontierInfo.h"
 
 #include "ompl_scope/trajectory/Trajectory.h"
 
@@ -12,9 +12,8 @@ namespace ompl_scope
       : checker_(checker)
       , params_(params)
       , search_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
-                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
-                    return checker.segmentFreeInGrid(a, b);
-                })
+                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+                { return checker.segmentFreeInGrid(a, b); })
     {
         search_.params().step = params.astar_step;
         search_.params().max_expansions = params.astar_expansions;

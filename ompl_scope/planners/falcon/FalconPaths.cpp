@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FalconPaths.h"
+#include "ompl_scope/planners/falcon/FalconPaths.h"
 
 #include <cmath>
 
@@ -22,13 +22,16 @@ namespace ompl_scope
       , map_(map)
       , limits_(limits)
       , free_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
-              [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker.segmentFreeInGrid(a, b); },
+              [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+              { return checker.segmentFreeInGrid(a, b); },
               params(3 * checker.resolution(), budgets.free))
       , coarse_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
-                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker.segmentFreeInGrid(a, b); },
+                [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+                { return checker.segmentFreeInGrid(a, b); },
                 params(10 * checker.resolution(), budgets.coarse))
       , mixed_([&map](const Eigen::Vector3d &p) { return map.stateAt(p) != Voxel::Occupied; },
-               [&map](const Eigen::Vector3d &a, const Eigen::Vector3d &b) {
+               [&map](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+               {
                    const double h = 0.5 * map.geometry().res;
                    const int n = std::max(1, (int)std::ceil((b - a).norm() / h));
                    for (int k = 0; k <= n; ++k)

@@ -30,10 +30,7 @@ namespace ompl_scope
             /** \brief Uniform in (lo, hi). */
             double uniform(double lo, double hi) { return lo + (hi - lo) * uniform01(); }
             /** \brief Uniform integer in [lo, hi] (lo <= hi). */
-            int uniformInt(int lo, int hi)
-            {
-                return lo + (int)(engine_() % (std::uint32_t)(hi - lo + 1));
-            }
+            int uniformInt(int lo, int hi) { return lo + (int)(engine_() % (std::uint32_t)(hi - lo + 1)); }
             /** \brief True with probability p. */
             bool chance(double p) { return uniform01() < p; }
 
@@ -55,13 +52,13 @@ namespace ompl_scope
         /** \brief Appends a wall of thickness t centred on the line {axis-coordinate == c} (axis 0: the
             wall runs along x at y = c; axis 1: along y at x = c), spanning [a0, a1], z in [z0, z1],
             with the given openings cut out. */
-        void addWall(TriangleMesh &mesh, int axis, double c, double a0, double a1, double t, double z0,
-                     double z1, std::vector<Opening> openings);
+        void addWall(TriangleMesh &mesh, int axis, double c, double a0, double a1, double t, double z0, double z1,
+                     std::vector<Opening> openings);
 
         /** \brief Appends the rectangle [x0,x1]x[y0,y1]x[z0,z1] minus the hole [hx0,hx1]x[hy0,hy1]
             (clipped to the rectangle) as up to four boxes: a slab with a stairwell. */
-        void addSlabWithHole(TriangleMesh &mesh, double x0, double y0, double x1, double y1, double z0,
-                             double z1, double hx0, double hy0, double hx1, double hy1);
+        void addSlabWithHole(TriangleMesh &mesh, double x0, double y0, double x1, double y1, double z0, double z1,
+                             double hx0, double hy0, double hx1, double hy1);
 
         /** \brief Reads a parameter that merge() filled in. */
         double param(const Params &p, const std::string &key);

@@ -1,4 +1,4 @@
-#include "ompl_scope/planners/FalconZones.h"
+#include "ompl_scope/planners/falcon/FalconZones.h"
 
 #include <algorithm>
 #include <cmath>
@@ -70,8 +70,8 @@ namespace ompl_scope
         {
             const CellData &d = cells_[c];
             const Cell hi = d.v0 + (d.n - Cell::Ones()) * step;
-            const bool touched = !box.empty() && (box.min.array() <= hi.array()).all() &&
-                                 (box.max.array() >= d.v0.array()).all();
+            const bool touched =
+                !box.empty() && (box.min.array() <= hi.array()).all() && (box.max.array() >= d.v0.array()).all();
             if (first_ || touched)
                 dirty.push_back(c);
         }
@@ -124,7 +124,8 @@ namespace ompl_scope
         CellData &d = cells_[c];
         const GridGeometry &g = map_.geometry();
         const int step = std::max(1, config_.ccl_step);
-        const auto voxel = [&](int i) {
+        const auto voxel = [&](int i)
+        {
             const int x = i % d.n.x(), y = (i / d.n.x()) % d.n.y(), z = i / (d.n.x() * d.n.y());
             return Cell(d.v0 + step * Cell(x, y, z));
         };
@@ -175,8 +176,7 @@ namespace ompl_scope
             if (unk ? sz >= config_.min_unknown_fraction * total : sz >= config_.min_free_samples)
                 keep.push_back(k);
         }
-        std::stable_sort(keep.begin(), keep.end(),
-                         [&](int a, int b) { return members[a].size() > members[b].size(); });
+        std::stable_sort(keep.begin(), keep.end(), [&](int a, int b) { return members[a].size() > members[b].size(); });
         if ((int)keep.size() > config_.max_zones)
             keep.resize(config_.max_zones);
         std::fill(d.label.begin(), d.label.end(), -1);
@@ -263,14 +263,15 @@ namespace ompl_scope
         }
     }
 
-    std::optional<double> FalconZones::edgeLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
-                                                  FalconEdgeType t, const Box3 &bounds)
+    std::optional<double> FalconZones::edgeLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, FalconEdgeType t,
+                                                  const Box3 &bounds)
     {
         const ExplorationMap &m = map_;
         const bool tracked = m.clearanceRadius() > 0.0;
         PointValidFn point;
         if (t == FalconEdgeType::Free)
-            point = [&m, tracked](const Eigen::Vector3d &p) {
+            point = [&m, tracked](const Eigen::Vector3d &p)
+            {
                 const Cell c = m.geometry().cellOf(p);
                 return tracked ? m.cellSafe(c) : m.state(c) == Voxel::Free;
             };
@@ -279,7 +280,8 @@ namespace ompl_scope
         else
             point = [&m](const Eigen::Vector3d &p) { return m.stateAt(p) != Voxel::Occupied; };
         const double h = 0.5 * m.geometry().res;
-        SegmentValidFn seg = [point, h](const Eigen::Vector3d &p, const Eigen::Vector3d &q) {
+        SegmentValidFn seg = [point, h](const Eigen::Vector3d &p, const Eigen::Vector3d &q)
+        {
             const double len = (q - p).norm();
             const int n = std::max(1, (int)std::ceil(len / h));
             for (int k = 0; k <= n; ++k)

@@ -32,6 +32,6 @@ namespace ompl_scope
     /** \brief Writes summary.json, trajectory.csv (t,x,y,z,yaw,vx,vy,vz), coverage.csv
         (t,coverage_m3) and map.bt into dir (created if missing), each through a temporary name,
         plus the planner's own outputs. */
-    void writeRunOutputs(const std::string &dir, const RunInfo &info, const ExplorationResult &r,
-                         const Simulator &sim, const ExplorationPlanner &planner);
+    void writeRunOutputs(const std::string &dir, const RunInfo &info, const ExplorationResult &r, const Simulator &sim,
+                         const ExplorationPlanner &planner);
 }  // namespace ompl_scope
