@@ -6,7 +6,7 @@ set -euo pipefail
 PKGS="build-essential cmake pkg-config libompl-dev ompl-demos libfcl-dev libccd-dev libeigen3-dev
 liboctomap-dev libdynamicedt3d-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
 libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-graph-dev libode-dev
-python3-matplotlib python3-numpy sqlite3"
+python3-matplotlib python3-numpy sqlite3 clang-format git"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -7,7 +7,7 @@ A stop is a fall of the horizontal speed from above FAST to below SLOW. It is an
 vehicle is within 0.5 m of the goal active at that moment (goals.csv), a reversal when the motion
 after the stop points back (cosine of the headings before and after < -0.3), else a turn.
 
-Detours (goals.csv with path_m, since session 8): each new goal (more than 0.3 m from the one
+Detours (goals.csv with path_m): each new goal (more than 0.3 m from the one
 before) whose built path is more than DETOUR m longer than the straight line from the vehicle;
 "excess" sums those extra metres, "blocked" counts new goals whose path hint was blocked on the
 map (hint = -1: the trajectory stage's A* found another way). A detour means the planner chose the goal for a cost that did not see the

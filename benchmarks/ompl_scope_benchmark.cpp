@@ -6,6 +6,7 @@
 #include "harness/Runner.h"
 #include "harness/Study.h"
 #include "ompl_scope/planners/Registry.h"
+#include "ompl_scope/util/AtomicFile.h"
 #include "ompl_scope/util/Error.h"
 
 #include <unistd.h>
@@ -118,6 +119,22 @@ namespace
         }
         std::fprintf(stderr, "[benchmark] merged %zu runs into %s\n", copied, out.c_str());
         return finish(out, findRecords(out), figures);
+    }
+}  // namespace
+
+namespace
+{
+    /** command.txt in the study folder: how the study was made (the results document quotes it). */
+    void writeCommandLine(const std::string &out, int argc, char **argv)
+    {
+        writeFileAtomically((fs::path(out) / "command.txt").string(),
+                            [&](std::ostream &f)
+                            {
+                                f << "build/bin/ompl_scope_benchmark";
+                                for (int i = 1; i < argc; ++i)
+                                    f << ' ' << argv[i];
+                                f << '\n';
+                            });
     }
 }  // namespace
 
@@ -239,6 +256,7 @@ int main(int argc, char **argv)
             throw InputError("--planners", plannerList, "none of these planners is registered");
 
         fs::create_directories(o.out);
+        writeCommandLine(o.out, argc, argv);
         const auto all = enumerateJobs(o);
         std::vector<Job> jobs = shard(all, o.shardIndex, o.shardCount);
         if (o.oracle && registry.has("oracle"))

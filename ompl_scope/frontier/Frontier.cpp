@@ -95,8 +95,18 @@ namespace ompl_scope
         ++updates_;
         removed_.clear();
         added_.clear();
-        const GridGeometry &g = map_.geometry();
+        const std::vector<std::size_t> dirty = reflag(upd);
+        if (dirty.empty())
+            return;
+        std::vector<FrontierCluster> old;
+        const std::vector<std::size_t> seeds = releaseGroups(touchedGroups(dirty), dirty, old);
+        adopt(old, scanComponents(seeds));
+    }
+
+    std::vector<std::size_t> FrontierManager::reflag(const MapUpdate &upd)
+    {
         // 1. Flags change only at changed cells and their 6-neighbours.
+        const GridGeometry &g = map_.geometry();
         std::vector<std::size_t> dirty;
         seenList_.clear();
         for (std::size_t i : upd.changed)
@@ -123,14 +133,18 @@ namespace ompl_scope
         }
         for (std::size_t j : seenList_)
             seen_[j] = 0;
-        if (dirty.empty())
-            return;
+        return dirty;
+    }
+
+    std::unordered_set<int> FrontierManager::touchedGroups(const std::vector<std::size_t> &dirty) const
+    {
         // 2. Groups touched: owners of dirty cells and of frontier cells next to new frontier.
+        const GridGeometry &g = map_.geometry();
         std::unordered_set<int> groups;
         auto ownerGroup = [&](std::size_t j)
         {
             if (label_[j] >= 0)
-                groups.insert(groupOf_[label_[j]]);
+                groups.insert(groupOf_.at(label_[j]));
         };
         for (std::size_t j : dirty)
         {
@@ -147,8 +161,14 @@ namespace ompl_scope
                             ownerGroup(g.index(n));
                     }
         }
+        return groups;
+    }
+
+    std::vector<std::size_t> FrontierManager::releaseGroups(const std::unordered_set<int> &groups,
+                                                            const std::vector<std::size_t> &dirty,
+                                                            std::vector<FrontierCluster> &old)
+    {
         // 3. Remove those groups; their still-frontier cells and the dirty ones seed the rescan.
-        std::vector<FrontierCluster> old;
         std::vector<std::size_t> seeds;
         for (auto it = clusters_.begin(); it != clusters_.end();)
         {
@@ -170,7 +190,13 @@ namespace ompl_scope
         for (std::size_t j : dirty)
             if (flag_[j] && label_[j] < 0)
                 seeds.push_back(j);
+        return seeds;
+    }
+
+    std::vector<FrontierCluster> FrontierManager::scanComponents(const std::vector<std::size_t> &seeds)
+    {
         // 4. 26-connected components over unlabelled frontier cells.
+        const GridGeometry &g = map_.geometry();
         const int kVisiting = -2;  // visited mark kept in label_ during the scan
         std::vector<FrontierCluster> fresh;
         for (std::size_t s : seeds)
@@ -211,6 +237,11 @@ namespace ompl_scope
             for (std::size_t k = first; k < fresh.size(); ++k)
                 fresh[k].group = group;
         }
+        return fresh;
+    }
+
+    void FrontierManager::adopt(std::vector<FrontierCluster> &old, std::vector<FrontierCluster> fresh)
+    {
         // 5. Keep ids (and viewpoints) of clusters whose cells are unchanged.
         for (auto &o : old)
             std::sort(o.cells.begin(), o.cells.end());

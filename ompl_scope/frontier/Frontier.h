@@ -5,6 +5,7 @@
 #include "ompl_scope/sensing/DepthCamera.h"
 
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace ompl_scope
@@ -117,6 +118,14 @@ namespace ompl_scope
         const ExplorationMap &map() const { return map_; }
 
     private:
+        // The steps of update(), in order.
+        std::vector<std::size_t> reflag(const MapUpdate &upd);
+        std::unordered_set<int> touchedGroups(const std::vector<std::size_t> &dirty) const;
+        std::vector<std::size_t> releaseGroups(const std::unordered_set<int> &groups,
+                                               const std::vector<std::size_t> &dirty,
+                                               std::vector<FrontierCluster> &old);
+        std::vector<FrontierCluster> scanComponents(const std::vector<std::size_t> &seeds);
+        void adopt(std::vector<FrontierCluster> &old, std::vector<FrontierCluster> fresh);
         bool computeFlag(const Cell &c) const;
         void buildCluster(std::vector<std::size_t> cells, std::vector<FrontierCluster> &out) const;
         void finishCluster(FrontierCluster &c) const;

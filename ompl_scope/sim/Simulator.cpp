@@ -107,16 +107,58 @@ namespace ompl_scope
                goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
     }
 
-    ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
+    /** The loop's state across control cycles: the flight, the goal being flown to, the planner's
+        clock, and the guards' counters. */
+    struct Simulator::RunState
     {
-        const ob::SpaceInformationPtr si = si_.lock();
-        if (!checker_ || !si)
-            throw std::runtime_error("Simulator::run: attach() a SpaceInformation first");
-        const auto wall0 = Clock::now();
+        RunState(const MapValidityChecker &checker, const ob::SpaceInformationPtr &si, const Problem &problem,
+                 std::uint32_t seed)
+          : stage(checker, si, problem.vehicle)
+          , goal(problem.start)
+          , latencyRng(seed * 2654435761u + 12345u)
+          , prevP(problem.start)
+        {
+        }
         ExplorationResult res;
-        res.task_box_volume_m3 = problem_.task_box.volume();
-        completed_ = false;
+        TrajectoryStage stage;
+        double timeLimit{0.0}, frameDt{0.0};
+        MapUpdate pending;  // every change since the planner last ran
+        Flight flight;
+        bool haveGoal{false};
+        Eigen::Vector3d goal;
+        bool goalVisited{false};
+        bool spun{false};
+        double spinUntil{-1.0};
+        std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
+        double lastPlan{-1e9}, busyUntil{0.0}, lastCharge{0.05};
+        // Own stream for the charged latency, so that it does not shift the sensor noise draws.
+        std::mt19937 latencyRng;
+        double lastCoverage{0.0}, lastProgressT{0.0};
+        int consecutiveFailures{0};
+        int loiterStreak{0};  // guard firings in a row without loiter_gain of coverage since the first
+        double loiterStreakCoverage{0.0};
+        bool inCollision{false};
+        bool blocked{false};  // the map shows the rest of the flight invalid
+        PlanResult lastGoal;  // the goal being flown to (status Goal once there is one)
+        Eigen::Vector3d prevP;
+        StageTimer timer;
+        double mappingMs{0.0}, frontierMs{0.0};  // this frame's
+        double t{0.0};
+    };
 
+    /** One planning iteration's answer as the loop applies it. */
+    struct Simulator::Answer
+    {
+        PlanResult pr;
+        double lead{0.0};    // how far ahead of t the plan starts
+        double charge{0.0};  // planning time charged to the clock
+        bool wasBlocked{false};
+        std::optional<StageResult> built;
+    };
+
+    void Simulator::resetRun(ExplorationPlanner &planner)
+    {
+        completed_ = false;
         map_->reset();
         mirror_->reset();
         frontier_->reset();
@@ -130,296 +172,315 @@ namespace ompl_scope
                 esdf_->reset();
         }
         planner.resetExploration();
+    }
 
-        TrajectoryStage stage(*checker_, si, problem_.vehicle);
-        const double timeLimit = options_.time_limit_s > 0 ? options_.time_limit_s : problem_.time_limit;
-        const double frameDt = 1.0 / problem_.sensor.rate_hz;
+    void Simulator::sense(RunState &st, ExplorationPlanner &planner)
+    {
+        const TrajectorySample s = st.flight.at(st.t);
+        ExplorationResult &res = st.res;
+        const auto tSense = Clock::now();
+        const DepthFrame frame = camera_->capture(*scene_->truth, s.p, s.yaw);
+        res.perception_ms["sensing"] += msSince(tSense);
+        ++res.frames;
+        const auto tMap = Clock::now();
+        const MapUpdate &upd = map_->integrate(frame);
+        mirror_->apply(upd);
+        if (esdf_ && planner.needsEsdf())
+            esdf_->update(upd);
+        st.mappingMs = msSince(tMap);
+        const auto tFront = Clock::now();
+        frontier_->update(upd);
+        st.frontierMs = msSince(tFront);
+        res.perception_ms["mapping"] += st.mappingMs;
+        res.perception_ms["frontier"] += st.frontierMs;
+        appendUpdate(st.pending, upd);
+        // Free cells can turn occupied (a wall first seen edge-on): the rest of the flight must
+        // stay valid on the new map, or the planner is asked at once and the path to its goal
+        // re-planned (a "keep" answer cannot keep a blocked path).
+        if (st.haveGoal && !st.blocked && !upd.changed.empty() && st.flight.remaining(st.t) > 0.0 &&
+            st.flight.blockedAfter(st.t, st.stage.escapeDistance(),
+                                   [this](const Eigen::Vector3d &p) { return checker_->isFreeInGrid(p); }))
+        {
+            st.blocked = true;
+            ++res.blocked_paths;
+        }
+        if (st.haveGoal && !st.goalVisited && st.flight.remaining(st.t) <= 0.0 && (s.p - st.goal).norm() < 0.3)
+        {
+            // Arrived and sensed from the goal: what it could not clear, it never will.
+            frontier_->markVisited(st.goal, s.yaw);
+            st.goalVisited = true;
+        }
+        const double cov = map_->coverage();
+        res.coverage.emplace_back(st.t, cov);
+        res.trajectory.push_back(FlownSample{st.t, s.p, s.yaw, s.v});
+        planner.reportProgress(cov, st.t);
+        if (options_.progress && std::floor(st.t) != std::floor(st.t + st.frameDt))
+            options_.progress(st.t, cov);
+    }
+
+    bool Simulator::progressing(RunState &st) const
+    {
+        const double cov = map_->coverage();
+        if (cov > st.lastCoverage + 0.1)
+        {
+            st.lastCoverage = cov;
+            st.lastProgressT = st.t;
+        }
+        else if (st.t - st.lastProgressT > options_.no_progress_timeout_s)
+        {
+            st.res.terminated_by = "no_progress";
+            return false;
+        }
+        return true;
+    }
+
+    Simulator::Answer Simulator::ask(RunState &st, ExplorationPlanner &planner)
+    {
+        ExplorationResult &res = st.res;
+        Answer a;
+        const double fixedCharge =
+            options_.deterministic_charge_s *
+            (1.0 + options_.deterministic_jitter * (2.0 * ((st.latencyRng() >> 5) * (1.0 / 134217728.0)) - 1.0));
+        a.lead = options_.deterministic ? fixedCharge : std::clamp(1.5 * st.lastCharge, 0.05, 0.5);
+        const double t = st.t;
+        const TrajectorySample s0 = st.flight.peek(t + a.lead);
+        VehicleState start;
+        start.position = s0.p;
+        start.velocity = s0.v;
+        start.yaw = s0.yaw;
+        start.time = t + a.lead;
+        st.timer.clear();
+        const auto tPlan = Clock::now();
+        PlanningContext ctx{problem_,
+                            *map_,
+                            *frontier_,
+                            esdf_.get(),
+                            *checker_,
+                            blacklist_,
+                            *camera_,
+                            st.pending,
+                            start,
+                            st.timer,
+                            std::max(0.0, st.flight.remaining(t + a.lead)),
+                            scene_->truth.get()};
+        a.pr = planner.plan(ctx);
+        a.wasBlocked = st.blocked;
+        st.blocked = false;
+        if (a.wasBlocked && a.pr.status == PlanResult::Status::Keep && st.lastGoal.status == PlanResult::Status::Goal)
+            a.pr = st.lastGoal;  // same goal, new path on the current map
+        {
+            // Time the planner did not attribute to a stage of its own.
+            const double unattributed = msSince(tPlan) - st.timer.total();
+            if (unattributed > 1e-3)
+                st.timer.add(st.timer.stages().empty() ? "planner" : "other", unattributed);
+        }
+        st.pending = MapUpdate();
+        ++res.iterations;
+        if (a.pr.status == PlanResult::Status::Goal)
+        {
+            ScopedStage stg(st.timer, "trajectory");
+            a.built = st.stage.build(start, a.pr);
+            GoalRecord g{start.time, a.pr.goal, a.pr.yaw, a.built.has_value()};
+            if (a.built)
+            {
+                g.path_m = pathLength(a.built->waypoints);
+                g.hint = a.built->fromHint;
+            }
+            res.goals.push_back(g);
+        }
+        const double wallMs = msSince(tPlan);
+        res.planning_ms.push_back(wallMs);
+        if (a.pr.status != PlanResult::Status::Keep)
+            res.replan_ms.push_back(wallMs);
+        res.total_ms.push_back(wallMs + st.mappingMs + st.frontierMs);
+        for (const auto &kv : st.timer.stages())
+        {
+            auto &acc = res.stage_ms[kv.first];
+            acc.first += kv.second;
+            acc.second += 1;
+        }
+        a.charge = options_.deterministic ? fixedCharge : wallMs / 1000.0;
+        st.lastCharge = a.charge;
+        st.lastPlan = t;
+        st.busyUntil = t + std::max(a.charge, a.lead);
+        return a;
+    }
+
+    bool Simulator::noTarget(RunState &st, double lead, bool &installed)
+    {
+        const double t = st.t;
+        if (t < st.spinUntil)
+            return true;  // still turning in place: keep looking
+        if (!st.spun && frontier_->frontierCells() > 0)
+        {
+            // Nothing to target but frontier around: turn once in place and ask again.
+            st.spun = true;
+            st.flight.next = spinAt(st.flight.peek(t + lead), 0.99 * problem_.vehicle.yaw_rate_max);
+            st.flight.nextStart = t + lead;
+            st.flight.hasNext = true;
+            installed = true;
+            st.spinUntil = t + lead + st.flight.next.duration();
+            st.haveGoal = true;
+            ++st.res.spins;
+            return true;
+        }
+        st.res.completed = true;
+        st.res.terminated_by = "no_reachable_frontier";
+        return false;
+    }
+
+    bool Simulator::guardLoiter(RunState &st, const Eigen::Vector3d &newGoal)
+    {
+        // Re-targeting a goal already reached counts too: a planner that insists on one spot is
+        // the tightest loop of all.
+        if ((newGoal - st.goal).norm() <= 0.3 && !st.goalVisited)
+            return true;
+        st.recentGoals.emplace_back(newGoal, map_->coverage());
+        if (!loitering(st.recentGoals))
+            return true;
+        // A livelock: goals keep circling one spot without progress.
+        Eigen::Vector3d m = Eigen::Vector3d::Zero();
+        for (const auto &g : st.recentGoals)
+            m += g.first;
+        blacklist_.add(m / (double)st.recentGoals.size(), options_.loiter_radius);
+        ++st.res.loiters;
+        st.recentGoals.clear();
+        if (st.loiterStreak > 0 && map_->coverage() - st.loiterStreakCoverage >= options_.loiter_gain)
+            st.loiterStreak = 0;
+        if (st.loiterStreak++ == 0)
+            st.loiterStreakCoverage = map_->coverage();
+        if (st.loiterStreak >= options_.max_loiters)
+        {
+            // Blacklisting did not break the loop: the planner ignores it.
+            st.res.terminated_by = "livelock";
+            return false;
+        }
+        return true;
+    }
+
+    bool Simulator::applyGoal(RunState &st, Answer &a, bool &installed)
+    {
+        const double t = st.t;
+        if (!a.built)
+        {
+            blacklist_.add(a.pr.goal);
+            ++st.res.failed_goals;
+            if (++st.consecutiveFailures >= options_.max_consecutive_failures)
+            {
+                st.res.terminated_by = "stuck";
+                return false;
+            }
+            st.haveGoal = st.flight.remaining(t) > 0.0;
+            return true;
+        }
+        st.consecutiveFailures = 0;
+        double switchAt = t + a.lead;
+        if (a.charge > a.lead)
+        {
+            // Planning overran the lead: re-time the new path from where the vehicle really is
+            // when the answer arrives.
+            switchAt = t + a.charge;
+            const TrajectorySample sj = st.flight.peek(switchAt);
+            auto again = st.stage.retime(sj, *a.built, a.pr.yaw);
+            if (!again)
+                return true;
+            a.built->trajectory = std::move(*again);
+        }
+        st.flight.next = std::move(a.built->trajectory);
+        st.flight.nextStart = switchAt;
+        st.flight.hasNext = true;
+        installed = true;
+        if (!guardLoiter(st, a.pr.goal))
+            return false;
+        st.goal = a.pr.goal;
+        st.lastGoal = a.pr;
+        st.goalVisited = false;
+        st.haveGoal = true;
+        return true;
+    }
+
+    bool Simulator::planStep(RunState &st, ExplorationPlanner &planner)
+    {
+        const bool trigger = !st.haveGoal || st.blocked || st.flight.remaining(st.t) < planner.getReplanBeforeEnd() ||
+                             st.t - st.lastPlan >= planner.getReplanPeriod();
+        if (st.t < st.busyUntil || !trigger)
+            return true;
+        Answer a = ask(st, planner);
+        bool installed = false;  // a new trajectory was scheduled by this iteration
+        if (a.pr.status == PlanResult::Status::NoTarget && !noTarget(st, a.lead, installed))
+            return false;
+        if (a.pr.status == PlanResult::Status::Goal && !applyGoal(st, a, installed))
+            return false;
+        if (a.wasBlocked && !installed)
+        {
+            // No new trajectory for the blocked one: stop rather than fly on into it.
+            st.flight.next = brakeFrom(st.flight.peek(st.t + a.lead), problem_.vehicle.a_max);
+            st.flight.nextStart = st.t + a.lead;
+            st.flight.hasNext = true;
+        }
+        return true;
+    }
+
+    void Simulator::fly(RunState &st)
+    {
+        // Fly to the next frame, auditing the flown path against the truth.
+        const double tNext = st.t + st.frameDt;
+        for (double ts = st.t + 0.02; ts < tNext + 1e-9; ts += 0.02)
+        {
+            const Eigen::Vector3d p = st.flight.at(std::min(ts, tNext)).p;
+            st.res.collisions += auditSegment(st.prevP, p, st.inCollision);
+            st.res.path_length_m += (p - st.prevP).norm();
+            st.prevP = p;
+        }
+        st.t = tNext;
+    }
+
+    ExplorationResult Simulator::run(ExplorationPlanner &planner, const ob::PlannerTerminationCondition &ptc)
+    {
+        const ob::SpaceInformationPtr si = si_.lock();
+        if (!checker_ || !si)
+            throw std::runtime_error("Simulator::run: attach() a SpaceInformation first");
+        const auto wall0 = Clock::now();
+        resetRun(planner);
+        RunState st(*checker_, si, problem_, options_.seed);
+        st.res.task_box_volume_m3 = problem_.task_box.volume();
+        st.timeLimit = options_.time_limit_s > 0 ? options_.time_limit_s : problem_.time_limit;
+        st.frameDt = 1.0 / problem_.sensor.rate_hz;
 
         initialObservation();
-        MapUpdate pending = map_->commit();
-        mirror_->apply(pending);
+        st.pending = map_->commit();
+        mirror_->apply(st.pending);
         if (esdf_ && planner.needsEsdf())
-            esdf_->update(pending);
-        frontier_->update(pending);
-
-        Flight flight;
-        flight.cur = hoverAt(problem_.start, problem_.start_yaw);
-        bool haveGoal = false;
-        Eigen::Vector3d goal = problem_.start;
-        bool goalVisited = false;
-        bool spun = false;
-        double spinUntil = -1.0;
-        std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
-        double lastPlan = -1e9, busyUntil = 0.0, lastCharge = 0.05;
-        // Own stream for the charged latency, so that it does not shift the sensor noise draws.
-        std::mt19937 latencyRng(options_.seed * 2654435761u + 12345u);
-        double lastCoverage = 0.0, lastProgressT = 0.0;
-        int consecutiveFailures = 0;
-        int loiterStreak = 0;  // guard firings in a row without loiter_gain of coverage since the first
-        double loiterStreakCoverage = 0.0;
-        bool inCollision = false;
-        bool blocked = false;  // the map shows the rest of the flight invalid
-        PlanResult lastGoal;   // the goal being flown to (status Goal once there is one)
-        Eigen::Vector3d prevP = problem_.start;
-        StageTimer timer;
-        double t = 0.0;
+            esdf_->update(st.pending);
+        frontier_->update(st.pending);
+        st.flight.cur = hoverAt(problem_.start, problem_.start_yaw);
 
         while (true)
         {
             if (ptc())
             {
-                res.terminated_by = "ptc";
+                st.res.terminated_by = "ptc";
                 break;
             }
-            if (t >= timeLimit)
+            if (st.t >= st.timeLimit)
             {
-                res.terminated_by = "time_limit";
+                st.res.terminated_by = "time_limit";
                 break;
             }
-            const TrajectorySample s = flight.at(t);
-
-            // Sense and map.
-            const auto tSense = Clock::now();
-            const DepthFrame frame = camera_->capture(*scene_->truth, s.p, s.yaw);
-            res.perception_ms["sensing"] += msSince(tSense);
-            ++res.frames;
-            const auto tMap = Clock::now();
-            const MapUpdate &upd = map_->integrate(frame);
-            mirror_->apply(upd);
-            if (esdf_ && planner.needsEsdf())
-                esdf_->update(upd);
-            const double mappingMs = msSince(tMap);
-            const auto tFront = Clock::now();
-            frontier_->update(upd);
-            const double frontierMs = msSince(tFront);
-            res.perception_ms["mapping"] += mappingMs;
-            res.perception_ms["frontier"] += frontierMs;
-            appendUpdate(pending, upd);
-            // Free cells can turn occupied (a wall first seen edge-on): the rest of the flight
-            // must stay valid on the new map, or the planner is asked at once and the path to
-            // its goal re-planned (a "keep" answer cannot keep a blocked path).
-            if (haveGoal && !blocked && !upd.changed.empty() && flight.remaining(t) > 0.0 &&
-                flight.blockedAfter(t, stage.escapeDistance(),
-                                    [this](const Eigen::Vector3d &p) { return checker_->isFreeInGrid(p); }))
-            {
-                blocked = true;
-                ++res.blocked_paths;
-            }
-            if (haveGoal && !goalVisited && flight.remaining(t) <= 0.0 && (s.p - goal).norm() < 0.3)
-            {
-                // Arrived and sensed from the goal: what it could not clear, it never will.
-                frontier_->markVisited(goal, s.yaw);
-                goalVisited = true;
-            }
-
-            const double cov = map_->coverage();
-            res.coverage.emplace_back(t, cov);
-            res.trajectory.push_back(FlownSample{t, s.p, s.yaw, s.v});
-            planner.reportProgress(cov, t);
-            if (options_.progress && std::floor(t) != std::floor(t + frameDt))
-                options_.progress(t, cov);
-            if (cov > lastCoverage + 0.1)
-            {
-                lastCoverage = cov;
-                lastProgressT = t;
-            }
-            else if (t - lastProgressT > options_.no_progress_timeout_s)
-            {
-                res.terminated_by = "no_progress";
+            sense(st, planner);
+            if (!progressing(st) || !planStep(st, planner))
                 break;
-            }
-
-            // Plan when the planner is free and a trigger fires.
-            const double remaining = flight.remaining(t);
-            const bool trigger = !haveGoal || blocked || remaining < planner.getReplanBeforeEnd() ||
-                                 t - lastPlan >= planner.getReplanPeriod();
-            if (t >= busyUntil && trigger)
-            {
-                const double fixedCharge =
-                    options_.deterministic_charge_s *
-                    (1.0 + options_.deterministic_jitter * (2.0 * ((latencyRng() >> 5) * (1.0 / 134217728.0)) - 1.0));
-                const double lead = options_.deterministic ? fixedCharge : std::clamp(1.5 * lastCharge, 0.05, 0.5);
-                const TrajectorySample s0 = flight.peek(t + lead);
-                VehicleState start;
-                start.position = s0.p;
-                start.velocity = s0.v;
-                start.yaw = s0.yaw;
-                start.time = t + lead;
-                timer.clear();
-                const auto tPlan = Clock::now();
-                PlanningContext ctx{problem_,
-                                    *map_,
-                                    *frontier_,
-                                    esdf_.get(),
-                                    *checker_,
-                                    blacklist_,
-                                    *camera_,
-                                    pending,
-                                    start,
-                                    timer,
-                                    std::max(0.0, flight.remaining(t + lead)),
-                                    scene_->truth.get()};
-                PlanResult pr = planner.plan(ctx);
-                const bool wasBlocked = blocked;
-                bool installed = false;  // a new trajectory was scheduled by this iteration
-                blocked = false;
-                if (wasBlocked && pr.status == PlanResult::Status::Keep && lastGoal.status == PlanResult::Status::Goal)
-                    pr = lastGoal;  // same goal, new path on the current map
-                {
-                    // Time the planner did not attribute to a stage of its own.
-                    const double unattributed = msSince(tPlan) - timer.total();
-                    if (unattributed > 1e-3)
-                        timer.add(timer.stages().empty() ? "planner" : "other", unattributed);
-                }
-                pending = MapUpdate();
-                ++res.iterations;
-                std::optional<StageResult> built;
-                if (pr.status == PlanResult::Status::Goal)
-                {
-                    ScopedStage st(timer, "trajectory");
-                    built = stage.build(start, pr);
-                    GoalRecord g{start.time, pr.goal, pr.yaw, built.has_value()};
-                    if (built)
-                    {
-                        g.path_m = pathLength(built->waypoints);
-                        g.hint = built->fromHint;
-                    }
-                    res.goals.push_back(g);
-                }
-                const double wallMs = msSince(tPlan);
-                res.planning_ms.push_back(wallMs);
-                if (pr.status != PlanResult::Status::Keep)
-                    res.replan_ms.push_back(wallMs);
-                res.total_ms.push_back(wallMs + mappingMs + frontierMs);
-                for (const auto &kv : timer.stages())
-                {
-                    auto &acc = res.stage_ms[kv.first];
-                    acc.first += kv.second;
-                    acc.second += 1;
-                }
-                const double charge = options_.deterministic ? fixedCharge : wallMs / 1000.0;
-                lastCharge = charge;
-                lastPlan = t;
-                busyUntil = t + std::max(charge, lead);
-                if (pr.status == PlanResult::Status::NoTarget && t < spinUntil)
-                {
-                    // Still turning in place: keep looking.
-                }
-                else if (pr.status == PlanResult::Status::NoTarget && !spun && frontier_->frontierCells() > 0)
-                {
-                    // Nothing to target but frontier around: turn once in place and ask again.
-                    spun = true;
-                    flight.next = spinAt(flight.peek(t + lead), 0.99 * problem_.vehicle.yaw_rate_max);
-                    flight.nextStart = t + lead;
-                    flight.hasNext = true;
-                    installed = true;
-                    spinUntil = t + lead + flight.next.duration();
-                    haveGoal = true;
-                    ++res.spins;
-                }
-                else if (pr.status == PlanResult::Status::NoTarget)
-                {
-                    res.completed = true;
-                    res.terminated_by = "no_reachable_frontier";
-                    break;
-                }
-                if (pr.status == PlanResult::Status::Goal)
-                {
-                    if (!built)
-                    {
-                        blacklist_.add(pr.goal);
-                        ++res.failed_goals;
-                        if (++consecutiveFailures >= options_.max_consecutive_failures)
-                        {
-                            res.terminated_by = "stuck";
-                            break;
-                        }
-                        haveGoal = flight.remaining(t) > 0.0;
-                    }
-                    else
-                    {
-                        consecutiveFailures = 0;
-                        double switchAt = t + lead;
-                        if (charge > lead)
-                        {
-                            // Planning overran the lead: re-time the new path from where the
-                            // vehicle really is when the answer arrives.
-                            switchAt = t + charge;
-                            const TrajectorySample sj = flight.peek(switchAt);
-                            auto again = stage.retime(sj, *built, pr.yaw);
-                            if (again)
-                                built->trajectory = std::move(*again);
-                            else
-                                switchAt = -1;
-                        }
-                        if (switchAt >= 0)
-                        {
-                            flight.next = std::move(built->trajectory);
-                            flight.nextStart = switchAt;
-                            flight.hasNext = true;
-                            installed = true;
-                            // Re-targeting a goal already reached counts too: a planner that
-                            // insists on one spot is the tightest loop of all.
-                            if ((pr.goal - goal).norm() > 0.3 || goalVisited)
-                            {
-                                recentGoals.emplace_back(pr.goal, map_->coverage());
-                                if (loitering(recentGoals))
-                                {
-                                    // A livelock: goals keep circling one spot without progress.
-                                    Eigen::Vector3d m = Eigen::Vector3d::Zero();
-                                    for (const auto &g : recentGoals)
-                                        m += g.first;
-                                    blacklist_.add(m / (double)recentGoals.size(), options_.loiter_radius);
-                                    ++res.loiters;
-                                    recentGoals.clear();
-                                    if (loiterStreak > 0 &&
-                                        map_->coverage() - loiterStreakCoverage >= options_.loiter_gain)
-                                        loiterStreak = 0;
-                                    if (loiterStreak++ == 0)
-                                        loiterStreakCoverage = map_->coverage();
-                                    if (loiterStreak >= options_.max_loiters)
-                                    {
-                                        // Blacklisting did not break the loop: the planner ignores it.
-                                        res.terminated_by = "livelock";
-                                        break;
-                                    }
-                                }
-                            }
-                            goal = pr.goal;
-                            lastGoal = pr;
-                            goalVisited = false;
-                            haveGoal = true;
-                        }
-                    }
-                }
-                if (wasBlocked && !installed)
-                {
-                    // No new trajectory for the blocked one: stop rather than fly on into it.
-                    flight.next = brakeFrom(flight.peek(t + lead), problem_.vehicle.a_max);
-                    flight.nextStart = t + lead;
-                    flight.hasNext = true;
-                }
-            }
-
-            // Fly to the next frame, auditing the flown path against the truth.
-            const double tNext = t + frameDt;
-            for (double ts = t + 0.02; ts < tNext + 1e-9; ts += 0.02)
-            {
-                const Eigen::Vector3d p = flight.at(std::min(ts, tNext)).p;
-                res.collisions += auditSegment(prevP, p, inCollision);
-                res.path_length_m += (p - prevP).norm();
-                prevP = p;
-            }
-            t = tNext;
+            fly(st);
         }
-        res.exploration_time_s = t;
+        ExplorationResult &res = st.res;
+        res.exploration_time_s = st.t;
         res.coverage_m3 = map_->coverage();
         res.frontier_cells_left = frontier_->frontierCells();
         res.frontier_clusters_left = frontier_->clusters().size();
         res.wall_time_s = std::chrono::duration<double>(Clock::now() - wall0).count();
         res.peak_rss_mb = peakRssMb();
         completed_ = res.completed;
-        planner.reportProgress(res.coverage_m3, t);
-        return res;
+        planner.reportProgress(res.coverage_m3, st.t);
+        return std::move(st.res);
     }
 }  // namespace ompl_scope

@@ -92,6 +92,17 @@ namespace ompl_scope
 
     private:
         struct RunState;
+        struct Answer;
+        // The steps of run(): each step that can end the run returns false when it does.
+        void resetRun(ExplorationPlanner &planner);
+        void sense(RunState &st, ExplorationPlanner &planner);
+        bool progressing(RunState &st) const;
+        bool planStep(RunState &st, ExplorationPlanner &planner);
+        Answer ask(RunState &st, ExplorationPlanner &planner);
+        bool noTarget(RunState &st, double lead, bool &installed);
+        bool applyGoal(RunState &st, Answer &a, bool &installed);
+        bool guardLoiter(RunState &st, const Eigen::Vector3d &newGoal);
+        void fly(RunState &st);
         void initialObservation();
         bool loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
         std::size_t auditSegment(const Eigen::Vector3d &a, const Eigen::Vector3d &b, bool &inCollision) const;

@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <sstream>
 #include <vector>
@@ -89,6 +90,80 @@ namespace ompl_scope
                 const double d = std::sqrt(dx * dx + dy * dy);
                 return ceiling ? std::ceil(d) : std::floor(d + 0.5);  // TSPLIB nint
             }
+
+            /** NODE_COORD_SECTION: n coordinate records, the matrix of their rounded distances. */
+            CostMatrix readCoordSection(Tokens &tokens, const std::string &source, int n, const std::string &weights)
+            {
+                if (weights != "EUC_2D" && weights != "CEIL_2D")
+                    throw InputError(source, "EDGE_WEIGHT_TYPE",
+                                     "expected EUC_2D or CEIL_2D with NODE_COORD_SECTION, got '" + weights + "'");
+                std::vector<double> x(n), y(n);
+                std::vector<char> seen(n, 0);
+                for (int k = 0; k < n; ++k)
+                {
+                    const double id = tokens.number("a node id");
+                    if (id != std::floor(id) || id < 1 || id > n || seen[(int)id - 1])
+                        tokens.fail("expected a new node id in 1.." + std::to_string(n));
+                    seen[(int)id - 1] = 1;
+                    x[(int)id - 1] = tokens.number("an x coordinate");
+                    y[(int)id - 1] = tokens.number("a y coordinate");
+                    tokens.endRecord();
+                }
+                CostMatrix costs(n);
+                for (int i = 0; i < n; ++i)
+                    for (int j = 0; j < n; ++j)
+                        costs(i, j) = i == j ? 0.0 : roundedDistance(x[i] - x[j], y[i] - y[j], weights == "CEIL_2D");
+                return costs;
+            }
+
+            /** EDGE_WEIGHT_SECTION: the explicit weights of `format`. */
+            CostMatrix readWeightSection(Tokens &tokens, const std::string &source, int n, const std::string &type,
+                                         const std::string &weights,
+                                         const std::function<const std::string &(const std::string &)> &need)
+            {
+                if (weights != "EXPLICIT")
+                    throw InputError(source, "EDGE_WEIGHT_TYPE",
+                                     "expected EXPLICIT with EDGE_WEIGHT_SECTION, got '" + weights + "'");
+                const std::string &format = need("EDGE_WEIGHT_FORMAT");
+                // Which (i, j) entries the format lists, in file order.
+                const bool full = format == "FULL_MATRIX", upper = format.rfind("UPPER_", 0) == 0,
+                           lower = format.rfind("LOWER_", 0) == 0;
+                const bool diag = format == "UPPER_DIAG_ROW" || format == "LOWER_DIAG_ROW";
+                if (!full && !((upper || lower) && (diag || format == "UPPER_ROW" || format == "LOWER_ROW")))
+                    throw InputError(
+                        source, "EDGE_WEIGHT_FORMAT",
+                        "expected FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW, got '" + format +
+                            "'");
+                if (!full && type == "ATSP")
+                    throw InputError(source, "EDGE_WEIGHT_FORMAT", "ATSP needs FULL_MATRIX, got '" + format + "'");
+                auto entries = [&](auto &&visit)
+                {
+                    for (int i = 0; i < n; ++i)
+                    {
+                        const int from = full ? 0 : upper ? (diag ? i : i + 1) : 0;
+                        const int to = full ? n : upper ? n : (diag ? i + 1 : i);
+                        for (int j = from; j < to; ++j)
+                            visit(i, j);
+                    }
+                };
+                std::vector<double> weightsRead;  // grows with the file, not with DIMENSION
+                entries([&](int, int) { weightsRead.push_back(tokens.number("an edge weight")); });
+                tokens.endRecord();
+                CostMatrix costs(n);
+                std::size_t k = 0;
+                entries(
+                    [&](int i, int j)
+                    {
+                        costs(i, j) = weightsRead[k++];
+                        if (!full)
+                            costs(j, i) = costs(i, j);
+                    });
+                for (int i = 0; i < n; ++i)
+                    costs(i, i) = 0.0;  // TSPLIB ATSP files put "infinity" there
+                if (type == "TSP" && !costs.isSymmetric(0.0))
+                    throw InputError(source, "EDGE_WEIGHT_SECTION", "TYPE is TSP but the matrix is not symmetric");
+                return costs;
+            }
         }  // namespace
 
         TsplibInstance parseTsplib(std::istream &in, const std::string &source)
@@ -132,74 +207,12 @@ namespace ompl_scope
                     // data is read: a short file claiming a large DIMENSION must fail first.
                     if (key == "NODE_COORD_SECTION")
                     {
-                        if (weights != "EUC_2D" && weights != "CEIL_2D")
-                            throw InputError(
-                                source, "EDGE_WEIGHT_TYPE",
-                                "expected EUC_2D or CEIL_2D with NODE_COORD_SECTION, got '" + weights + "'");
-                        std::vector<double> x(n), y(n);
-                        std::vector<char> seen(n, 0);
-                        for (int k = 0; k < n; ++k)
-                        {
-                            const double id = tokens.number("a node id");
-                            if (id != std::floor(id) || id < 1 || id > n || seen[(int)id - 1])
-                                tokens.fail("expected a new node id in 1.." + std::to_string(n));
-                            seen[(int)id - 1] = 1;
-                            x[(int)id - 1] = tokens.number("an x coordinate");
-                            y[(int)id - 1] = tokens.number("a y coordinate");
-                            tokens.endRecord();
-                        }
-                        inst.costs = CostMatrix(n);
-                        for (int i = 0; i < n; ++i)
-                            for (int j = 0; j < n; ++j)
-                                inst.costs(i, j) =
-                                    i == j ? 0.0 : roundedDistance(x[i] - x[j], y[i] - y[j], weights == "CEIL_2D");
+                        inst.costs = readCoordSection(tokens, source, n, weights);
                         haveData = true;
                     }
                     else if (key == "EDGE_WEIGHT_SECTION")
                     {
-                        if (weights != "EXPLICIT")
-                            throw InputError(source, "EDGE_WEIGHT_TYPE",
-                                             "expected EXPLICIT with EDGE_WEIGHT_SECTION, got '" + weights + "'");
-                        const std::string &format = need("EDGE_WEIGHT_FORMAT");
-                        // Which (i, j) entries the format lists, in file order.
-                        const bool full = format == "FULL_MATRIX", upper = format.rfind("UPPER_", 0) == 0,
-                                   lower = format.rfind("LOWER_", 0) == 0;
-                        const bool diag = format == "UPPER_DIAG_ROW" || format == "LOWER_DIAG_ROW";
-                        if (!full && !((upper || lower) && (diag || format == "UPPER_ROW" || format == "LOWER_ROW")))
-                            throw InputError(
-                                source, "EDGE_WEIGHT_FORMAT",
-                                "expected FULL_MATRIX, UPPER_ROW, LOWER_ROW, UPPER_DIAG_ROW or LOWER_DIAG_ROW, got '" +
-                                    format + "'");
-                        if (!full && inst.type == "ATSP")
-                            throw InputError(source, "EDGE_WEIGHT_FORMAT",
-                                             "ATSP needs FULL_MATRIX, got '" + format + "'");
-                        auto entries = [&](auto &&visit)
-                        {
-                            for (int i = 0; i < n; ++i)
-                            {
-                                const int from = full ? 0 : upper ? (diag ? i : i + 1) : 0;
-                                const int to = full ? n : upper ? n : (diag ? i + 1 : i);
-                                for (int j = from; j < to; ++j)
-                                    visit(i, j);
-                            }
-                        };
-                        std::vector<double> weightsRead;  // grows with the file, not with DIMENSION
-                        entries([&](int, int) { weightsRead.push_back(tokens.number("an edge weight")); });
-                        tokens.endRecord();
-                        inst.costs = CostMatrix(n);
-                        std::size_t k = 0;
-                        entries(
-                            [&](int i, int j)
-                            {
-                                inst.costs(i, j) = weightsRead[k++];
-                                if (!full)
-                                    inst.costs(j, i) = inst.costs(i, j);
-                            });
-                        for (int i = 0; i < n; ++i)
-                            inst.costs(i, i) = 0.0;  // TSPLIB ATSP files put "infinity" there
-                        if (inst.type == "TSP" && !inst.costs.isSymmetric(0.0))
-                            throw InputError(source, "EDGE_WEIGHT_SECTION",
-                                             "TYPE is TSP but the matrix is not symmetric");
+                        inst.costs = readWeightSection(tokens, source, n, inst.type, weights, need);
                         haveData = true;
                     }
                     else if (key == "DISPLAY_DATA_SECTION")

@@ -45,6 +45,25 @@ namespace ompl_scope
                 }
             }
 
+            /** A key given twice anywhere in the document is an error: yaml-cpp keeps both and a
+                lookup silently takes one of them. */
+            void unique(const YAML::Node &n, const std::string &at) const
+            {
+                if (n.IsSequence())
+                    for (std::size_t i = 0; i < n.size(); ++i)
+                        unique(n[i], at + "[" + std::to_string(i) + "]");
+                if (!n.IsMap())
+                    return;
+                std::set<std::string> seen;
+                for (const auto &kv : n)
+                {
+                    const std::string k = kv.first.IsScalar() ? kv.first.Scalar() : std::string("<complex key>");
+                    if (!seen.insert(k).second)
+                        fail(join(at, k), "given twice");
+                    unique(kv.second, join(at, k));
+                }
+            }
+
             static std::string join(const std::string &at, const std::string &k)
             {
                 return at.empty() ? k : at + "." + k;
@@ -230,6 +249,7 @@ namespace ompl_scope
         {
             throw InputError(path, "line " + std::to_string(e.mark.line + 1), "YAML syntax error: " + e.msg);
         }
+        r.unique(root, "");
         r.keys(root, "",
                {"name", "scene", "map_bounds", "task_box", "start", "resolution", "sensor", "vehicle", "time_limit"});
         for (const char *k : {"scene", "map_bounds", "task_box", "start", "resolution"})

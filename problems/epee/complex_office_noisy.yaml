@@ -1,4 +1,4 @@
-# complex_office.yaml with a realistic depth sensor instead of a perfect one (issue 6, item 5).
+# complex_office.yaml with a realistic depth sensor instead of a perfect one.
 # Everything but the sensor block is the same as complex_office.yaml, so that the noise-free run
 # of that file is this one's reference.
 #

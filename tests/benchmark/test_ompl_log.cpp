@@ -136,7 +136,7 @@ TEST(Study, PlannerLabels)
 
 TEST(Runner, ThreadsPerRunShareTheCores)
 {
-    EXPECT_EQ(threadsPerRun(2, 2), 1u);  // this machine, --jobs 2: one core per run
+    EXPECT_EQ(threadsPerRun(2, 2), 1u);  // two cores, --jobs 2: one core per run
     EXPECT_EQ(threadsPerRun(2, 1), 2u);
     EXPECT_EQ(threadsPerRun(8, 3), 2u);  // rounded down: never more threads than cores
     EXPECT_EQ(threadsPerRun(2, 4), 1u);  // more runs than cores: still one each

@@ -202,9 +202,9 @@ TEST(Explore, StartInCollisionIsRefused)
     EXPECT_FALSE(fs::exists(tmp / "out"));
 }
 
-// Regression (10-run study, session 3): FAEP on complex_office, seed 4, kept a trajectory after
-// the map turned a wall cell next to it occupied (first seen edge-on) and grazed the wall at 2 m/s.
-// The simulator now re-checks the rest of the flight after every frame and re-plans or brakes.
+// Regression: FAEP on complex_office, seed 4, once kept a trajectory after the map turned a wall
+// cell next to it occupied (first seen edge-on) and grazed the wall at 2 m/s. The simulator
+// re-checks the rest of the flight after every frame and re-plans or brakes.
 TEST(Explore, PathBlockedByALateSeenWallIsReplannedNotFlown)
 {
     const fs::path out = freshDir("faep_office_4");

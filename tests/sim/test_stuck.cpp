@@ -292,8 +292,8 @@ TEST(Stuck, NoCoverageProgressEndsTheRun)
 }
 
 // Searches that stop on the wall clock make a deterministic run depend on the machine's load
-// (session 9: an A* of the trajectory stage ran out of its 2 s under five processes on two cores,
-// and one run of a study differed from the same seed run alone). In deterministic mode the
+// (an A* of the trajectory stage can run out of its 2 s under five processes on two cores, and a
+// run of a study then differs from the same seed run alone). In deterministic mode the
 // simulator turns the wall guard of every search on its map off; otherwise it stays.
 TEST(Stuck, DeterministicModeSearchesStopOnExpansionsOnly)
 {

@@ -1,4 +1,4 @@
-/* ompl_scope: FALCON's path-time cost (baselines.md 2.3, path_cost_evaluator). */
+/* ompl_scope: FALCON's path-time cost (FALCON's path_cost_evaluator). */
 #pragma once
 
 #include "ompl_scope/trajectory/PathSearch.h"

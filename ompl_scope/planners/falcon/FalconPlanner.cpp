@@ -1,8 +1,10 @@
 #include "ompl_scope/planners/falcon/FalconPlanner.h"
 
+#include "ompl_scope/util/AtomicFile.h"
+
 #include <algorithm>
 #include <chrono>
-#include <fstream>
+#include <ostream>
 
 namespace ompl_scope
 {
@@ -122,6 +124,35 @@ namespace ompl_scope
         return r;
     }
 
+    int FalconPlanner::greedyChoice(FalconPaths &paths, const FalconCostLimits &lim, const VehicleState &s,
+                                    const std::vector<FalconFrontier> &fr, const Eigen::Vector3d *toward) const
+    {
+        // Greedy: the viewpoint that is cheapest to reach plus its distance to the next zone.
+        const auto rest = [&](const FalconFrontier &f)
+        { return toward ? (f.position() - *toward).norm() / lim.v : 0.0; };
+        std::vector<std::pair<double, int>> order;
+        for (int i = 0; i < (int)fr.size(); ++i)
+            order.emplace_back((fr[i].position() - s.position).norm() / lim.v + rest(fr[i]), i);
+        std::sort(order.begin(), order.end());
+        double best = 1e18;
+        int bi = order.front().second;
+        for (const auto &o : order)
+        {
+            if (o.first >= best)
+                break;
+            auto p = paths.free(s.position, fr[o.second].position());
+            if (!p)
+                continue;
+            const double c = paths.time(*p, s.velocity, s.yaw, fr[o.second].yaw()) + rest(fr[o.second]);
+            if (c < best)
+            {
+                best = c;
+                bi = o.second;
+            }
+        }
+        return bi;
+    }
+
     PlanResult FalconPlanner::plan(const PlanningContext &ctx)
     {
         // Arrived (hovering at the goal) while the target is not covered: it cannot be cleared
@@ -226,30 +257,7 @@ namespace ompl_scope
             }
             else
             {
-                // Greedy: the viewpoint that is cheapest to reach plus its distance to the next zone.
-                const Eigen::Vector3d *toward = nextCp >= 0 ? &Z[nextCp].center : nullptr;
-                const auto rest = [&](const FalconFrontier &f)
-                { return toward ? (f.position() - *toward).norm() / lim.v : 0.0; };
-                std::vector<std::pair<double, int>> order;
-                for (int i = 0; i < (int)fr.size(); ++i)
-                    order.emplace_back((fr[i].position() - s.position).norm() / lim.v + rest(fr[i]), i);
-                std::sort(order.begin(), order.end());
-                double best = 1e18;
-                int bi = order.front().second;
-                for (const auto &o : order)
-                {
-                    if (o.first >= best)
-                        break;
-                    auto p = paths.free(s.position, fr[o.second].position());
-                    if (!p)
-                        continue;
-                    const double c = paths.time(*p, s.velocity, s.yaw, fr[o.second].yaw()) + rest(fr[o.second]);
-                    if (c < best)
-                    {
-                        best = c;
-                        bi = o.second;
-                    }
-                }
+                const int bi = greedyChoice(paths, lim, s, fr, nextCp >= 0 ? &Z[nextCp].center : nullptr);
                 r = finish(ctx, paths, *fr[bi].cluster, fr[bi].cluster->viewpoints[fr[bi].view]);
                 rec.mode = 0;
             }
@@ -265,7 +273,11 @@ namespace ompl_scope
 
     void FalconPlanner::writeOutputs(const std::string &dir) const
     {
-        std::ofstream f(dir + "/falcon_iterations.csv");
+        writeFileAtomically(dir + "/falcon_iterations.csv", [&](std::ostream &f) { writeRecords(f); });
+    }
+
+    void FalconPlanner::writeRecords(std::ostream &f) const
+    {
         f << "t,planner_ms,cells_relabelled,zones,edges,active_zones,cp_length,sop_nodes,mode,z1,next_cp,target,goal_x,goal_y,goal_z\n";
         for (const auto &r : records_)
             f << r.t << ',' << r.ms << ',' << r.cells << ',' << r.zones << ',' << r.edges << ',' << r.active << ','

@@ -1,10 +1,11 @@
-/* ompl_scope: FALCON-style exploration planner (Zhang et al., T-RO; baselines.md section 2). */
+/* ompl_scope: FALCON-style exploration planner (Zhang et al., T-RO 2025). */
 #pragma once
 
 #include "ompl_scope/planners/ExplorationPlanner.h"
 #include "ompl_scope/planners/falcon/FalconTour.h"
 #include "ompl_scope/planners/falcon/FalconZones.h"
 
+#include <iosfwd>
 #include <memory>
 
 namespace ompl_scope
@@ -14,7 +15,12 @@ namespace ompl_scope
         over the active zones with FALCON's cost encoding); a sequential ordering of the next
         zone's frontiers that keeps the coverage path's order; a FUEL-style refinement toward the
         next coverage-path zone. Costs are FALCON's path time. Parameters and the differences from
-        the original: Falcon.md. */
+        the original: Falcon.md.
+
+        @par External documentation
+        Y. Zhang, X. Chen, C. Feng, B. Zhou and S. Shen, FALCON: Fast Autonomous Aerial Exploration
+        using Coverage Path Guidance, IEEE Transactions on Robotics, 2025.
+        [[arXiv]](https://arxiv.org/abs/2407.00577) */
     class FalconPlanner : public ExplorationPlanner
     {
     public:
@@ -128,6 +134,9 @@ namespace ompl_scope
         std::vector<FalconFrontier> frontiers(const PlanningContext &ctx, int keepTarget) const;
         PlanResult finish(const PlanningContext &ctx, FalconPaths &paths, const FrontierCluster &c,
                           const Viewpoint &vp);
+        int greedyChoice(FalconPaths &paths, const FalconCostLimits &lim, const VehicleState &s,
+                         const std::vector<FalconFrontier> &fr, const Eigen::Vector3d *toward) const;
+        void writeRecords(std::ostream &out) const;
 
         FalconZoneConfig zoneCfg_;
         FalconTourConfig tourCfg_;

@@ -1,4 +1,4 @@
-/* ompl_scope: FALCON's coverage path, local SOP and FUEL-style refinement (baselines.md 2.3-2.4). */
+/* ompl_scope: FALCON's coverage path, local SOP and FUEL-style refinement (its coverage_path and local SOP). */
 #pragma once
 
 #include "ompl_scope/frontier/Frontier.h"

@@ -1,4 +1,4 @@
-/* ompl_scope: FALCON's zone decomposition and connectivity graph (baselines.md 2.2). */
+/* ompl_scope: FALCON's zone decomposition and connectivity graph (its hierarchical space decomposition). */
 #pragma once
 
 #include "ompl_scope/mapping/ExplorationMap.h"

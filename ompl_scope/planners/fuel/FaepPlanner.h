@@ -7,7 +7,7 @@
 
 namespace ompl_scope
 {
-    /** \brief FUEL plus FAEP's changes (baselines.md section 3, frontier_finder.cpp's
+    /** \brief FUEL plus FAEP's changes (its frontier_finder.cpp's
         getFullCostMatrix and fast_exploration_manager.cpp): row-0 costs gain the map-edge term
         (0.5 x the cluster's distance to the nearest task-box side, with the large edge and corner
         bonuses near the vehicle and the x1.3 / x1.5 scaling farther away), the height penalty, a
@@ -16,7 +16,12 @@ namespace ompl_scope
         deviating small-area viewpoint within 3 m and 120 deg, then to the goal's yaw) is flown as
         two legs, because the trajectory stage turns to one yaw per trajectory: the first leg ends
         at the fraction of the path FAEP gives the first turn, the second is issued without a
-        replan when the first ends. A 360 deg spin at the start (three 120 deg turns). */
+        replan when the first ends. A 360 deg spin at the start (three 120 deg turns). Differences from FAEP: Fuel.md.
+
+        @par External documentation
+        S. Zhao, Y. Zhang et al. (Zhao et al. 2023), Autonomous exploration method for fast unknown
+        environment mapping by using UAV equipped with limited FOV sensor, IEEE Transactions on
+        Industrial Electronics, 2023. */
     class FaepPlanner : public FuelPlanner
     {
     public:

@@ -9,14 +9,20 @@
 
 namespace ompl_scope
 {
-    /** \brief FUEL's hierarchical planner (baselines.md section 1): the frontier information
+    /** \brief FUEL's hierarchical planner: the frontier information
         structure with incrementally updated pairwise costs (FuelFrontierInfo), an open ATSP tour
         from the current state through every cluster's top viewpoint at every replan (the TSP
         stage's solveOpenPath, i.e. a zero return column), then the local refinement: Dijkstra on
         a layered graph over several viewpoints of the next tour clusters. The first refined
         viewpoint is the goal. Triggers as FUEL's FSM: less than replan_before_end left, a cluster
         lost covered_fraction of its cells, or periodic_replan elapsed; otherwise Keep.
-        Stages: trigger, viewpoints, cost_matrix, tsp, refine (the simulator adds trajectory). */
+        Stages: trigger, viewpoints, cost_matrix, tsp, refine (the simulator adds trajectory).
+        Differences from FUEL and why: Fuel.md.
+
+        @par External documentation
+        B. Zhou, Y. Zhang, X. Chen and S. Shen, FUEL: Fast UAV Exploration Using Incremental
+        Frontier Structure and Hierarchical Planning, IEEE Robotics and Automation Letters 6(2),
+        779-786, 2021. [[DOI]](https://doi.org/10.1109/LRA.2021.3051563) */
     class FuelPlanner : public ExplorationPlanner
     {
     public:

@@ -7,8 +7,13 @@ namespace ompl_scope
 {
     /** \brief Goes to the reachable frontier viewpoint of least cost (FUEL's edge cost
         max(L / v + w_dir * angle(v0, first leg), |dyaw| / yaw_rate), with L the A* length on the
-        known map), without any tour (baselines.md section 5). Keeps its goal while the target
-        cluster survives; replans when it is reached, gone or unreachable. */
+        known map), without any tour. Keeps its goal while the target cluster survives; replans when
+        it is reached, gone or unreachable.
+
+        @par External documentation
+        B. Yamauchi, A frontier-based approach for autonomous exploration, IEEE International
+        Symposium on Computational Intelligence in Robotics and Automation (CIRA), 1997.
+        [[DOI]](https://doi.org/10.1109/CIRA.1997.613851) */
     class NearestFrontierPlanner : public ExplorationPlanner
     {
     public:

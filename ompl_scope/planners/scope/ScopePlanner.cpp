@@ -1,12 +1,12 @@
 #include "ompl_scope/planners/scope/ScopePlanner.h"
 
 #include "ompl_scope/collision/StateSpace.h"
+#include "ompl_scope/util/AtomicFile.h"
 
 #include <ompl/base/PlannerData.h>
 
 #include <algorithm>
 #include <cmath>
-#include <fstream>
 
 namespace ob = ompl::base;
 
@@ -271,14 +271,13 @@ namespace ompl_scope
     {
         if (!graph_)
             return;
-        std::ofstream out(dir + "/skeleton.graphml");
         std::vector<int> act(graph_->nodes().size(), 0), reg(graph_->nodes().size(), -1);
         for (int id = 0; id < (int)act.size(); ++id)
             act[id] = assign_ && assign_->activated(id) ? 1 : 0;
         for (const auto &kv : regions_.regionOf)
             if (kv.first < (int)reg.size())
                 reg[kv.first] = kv.second;
-        graph_->writeGraphML(out, act, reg);
+        writeFileAtomically(dir + "/skeleton.graphml", [&](std::ostream &out) { graph_->writeGraphML(out, act, reg); });
     }
 
     void ScopePlanner::getPlannerData(ob::PlannerData &data) const
