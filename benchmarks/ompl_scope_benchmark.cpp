@@ -89,6 +89,40 @@ namespace
         return ss.str();
     }
 
+    /** Copies a finished run's folder, its record last: an interrupted copy is an unfinished run. */
+    void copyRun(const std::string &src, const std::string &dst)
+    {
+        fs::create_directories(dst);
+        for (const auto &f : fs::directory_iterator(src))
+            if (f.path().filename() != "record.log")
+                fs::copy(f.path(), fs::path(dst) / f.path().filename(),
+                         fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+        fs::copy_file(recordPath(src), recordPath(dst), fs::copy_options::overwrite_existing);
+    }
+
+    /** Puts a finished oracle run into the cache as entry: copied under a temporary name unique to
+        this host and process, then renamed, so studies sharing the cache (array tasks, other
+        hosts) see no entry or a whole one. When two studies computed the same entry, the first
+        rename wins and the other copy is dropped: the oracle is deterministic, both are one run. */
+    void publishToCache(const std::string &run, const std::string &entry)
+    {
+        char host[256] = {};
+        gethostname(host, sizeof host - 1);
+        const std::string tmp = entry + ".tmp." + host + "." + std::to_string(getpid());
+        std::error_code ec;
+        fs::remove_all(tmp, ec);
+        fs::create_directories(fs::path(entry).parent_path());
+        copyRun(run, tmp);
+        if (std::rename(tmp.c_str(), entry.c_str()) != 0 && !fs::exists(recordPath(entry)))
+        {
+            // A folder without a record is no entry (a copy cut short before renames were used).
+            fs::remove_all(entry, ec);
+            if (std::rename(tmp.c_str(), entry.c_str()) == 0)
+                return;
+        }
+        fs::remove_all(tmp, ec);
+    }
+
     int merge(const std::vector<std::string> &dirs, const std::string &out, bool figures)
     {
         fs::create_directories(out);
@@ -108,12 +142,7 @@ namespace
                                      r.problem.c_str(), r.label.c_str(), r.run);
                     continue;
                 }
-                fs::create_directories(dst);
-                for (const auto &f : fs::directory_iterator(r.dir))
-                    if (f.path().filename() != "record.log")
-                        fs::copy(f.path(), fs::path(dst) / f.path().filename(),
-                                 fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-                fs::copy_file(recordPath(r.dir), recordPath(dst), fs::copy_options::overwrite_existing);
+                copyRun(r.dir, dst);
                 ++copied;
             }
         }
@@ -287,8 +316,7 @@ int main(int argc, char **argv)
             }
             if (isOracle && !o.oracleCache.empty() && fs::exists(recordPath(cacheDir(j))))
             {
-                fs::create_directories(j.dir);
-                fs::copy(cacheDir(j), j.dir, fs::copy_options::recursive | fs::copy_options::overwrite_existing);
+                copyRun(cacheDir(j), j.dir);
                 ++done;
                 continue;
             }
@@ -297,22 +325,18 @@ int main(int argc, char **argv)
         std::fprintf(stderr, "[benchmark] %zu runs (%zu already done), %d at a time, shard %d/%d\n", jobs.size(), done,
                      o.jobs, o.shardIndex, o.shardCount);
         const std::string self = selfPath();
-        const BatchResult br = runBatch(
-            self, todo, done, o.jobs, o.maps, o.runTimeout,
-            [&](const Job &j)
-            {
-                // Every finished run is in its problem's log at once, so nothing is lost on a crash.
-                std::vector<Job> same;
-                for (const auto &k : jobs)
-                    if (k.problem == j.problem)
-                        same.push_back(k);
-                writeLogs(o.out, recordsOf(o.out, same));
-                if (j.planner.label == "oracle" && !o.oracleCache.empty())
-                {
-                    fs::create_directories(cacheDir(j));
-                    fs::copy(j.dir, cacheDir(j), fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-                }
-            });
+        auto onFinished = [&](const Job &j)
+        {
+            // Every finished run is in its problem's log at once, so nothing is lost on a crash.
+            std::vector<Job> same;
+            for (const auto &k : jobs)
+                if (k.problem == j.problem)
+                    same.push_back(k);
+            writeLogs(o.out, recordsOf(o.out, same));
+            if (j.planner.label == "oracle" && !o.oracleCache.empty())
+                publishToCache(j.dir, cacheDir(j));
+        };
+        const BatchResult br = runBatch(self, todo, done, o.jobs, o.maps, o.runTimeout, onFinished);
         for (const auto &f : br.failed)
             std::fprintf(stderr, "[benchmark] failed: %s\n", f.c_str());
         const int rc = finish(o.out, recordsOf(o.out, jobs), o.figures);

@@ -3,12 +3,14 @@
 #include "harness/RunOne.h"
 
 #include <fcntl.h>
+#include <sched.h>
 #include <sys/wait.h>
 #include <unistd.h>
 #include <algorithm>
 #include <chrono>
 #include <csignal>
 #include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <map>
 #include <thread>
@@ -65,6 +67,22 @@ namespace ompl_scope
                 return pid;
             }
         }  // namespace
+
+        unsigned availableCores()
+        {
+            unsigned cores = std::thread::hardware_concurrency();
+            cpu_set_t set;
+            if (sched_getaffinity(0, sizeof set, &set) == 0 && CPU_COUNT(&set) > 0)
+                cores = (unsigned)CPU_COUNT(&set);
+            // A Slurm task sees every core of its node unless the cluster confines it (task plugin).
+            if (const char *s = std::getenv("SLURM_CPUS_PER_TASK"))
+            {
+                const int n = std::atoi(s);
+                if (n > 0 && (cores == 0 || (unsigned)n < cores))
+                    cores = (unsigned)n;
+            }
+            return cores;
+        }
 
         unsigned threadsPerRun(unsigned cores, int jobs)
         {
@@ -123,7 +141,7 @@ namespace ompl_scope
                     std::error_code ec;
                     std::filesystem::remove(recordPath(todo[next].dir), ec);
                     Job job = todo[next];
-                    job.threads = threadsPerRun(std::thread::hardware_concurrency(), jobs);
+                    job.threads = threadsPerRun(availableCores(), jobs);
                     const pid_t pid = launch(self, job, maps, runTimeout);
                     running[pid] = {next, std::chrono::steady_clock::now()};
                     ++next;

@@ -22,6 +22,10 @@ namespace ompl_scope
             bool interrupted{false};
         };
 
+        /** \brief Cores this process may use: its CPU affinity mask, and no more than
+            SLURM_CPUS_PER_TASK when that is set (0 when unknown). */
+        unsigned availableCores();
+
         /** \brief Perception threads per child when jobs run at once on cores: the cores shared
             out, at least one (cores may be 0, "unknown", as std::thread::hardware_concurrency()
             is allowed to say). */
