@@ -1,12 +1,13 @@
 #!/usr/bin/env bash
 # Installs every Debian 12 package ompl_scope needs (idempotent; run as root).
 # Boost serialization/filesystem/system and ODE are listed because OMPL's CMake
-# config links them without depending on them.
+# config links them without depending on them. slurm-wlm and munge are for tests/slurm, which
+# runs its own daemons from a temporary folder (the packages' system services are not used).
 set -euo pipefail
 PKGS="build-essential cmake pkg-config libompl-dev ompl-demos libfcl-dev libccd-dev libeigen3-dev
 liboctomap-dev libdynamicedt3d-dev libyaml-cpp-dev libgtest-dev libgmock-dev libbenchmark-dev
 libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-graph-dev libode-dev
-python3-matplotlib python3-numpy sqlite3 clang-format git"
+python3-matplotlib python3-numpy sqlite3 clang-format git slurm-wlm munge"
 missing=""
 for p in $PKGS; do
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing="$missing $p"

@@ -159,7 +159,7 @@ namespace ompl_scope_test
             if (pids_.count("slurmctld"))
             {
                 std::string o;
-                shell("scancel --user=root", o);
+                shell("scancel --user=" + std::to_string(getuid()), o);
                 waitFor([&] { return shell("squeue -h", o) != 0 || o.empty(); }, 60);
             }
             for (const char *name : {"slurmd", "slurmctld", "munged"})
@@ -196,17 +196,27 @@ namespace ompl_scope_test
             return "";
         }
 
-        static int freePort()
+        /** Two TCP ports free on 127.0.0.1 (both held while looking, so they differ). */
+        static std::pair<int, int> freePorts()
         {
-            const int fd = ::socket(AF_INET, SOCK_STREAM, 0);
-            sockaddr_in a{};
-            a.sin_family = AF_INET;
-            a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-            socklen_t len = sizeof a;
-            if (fd < 0 || bind(fd, (sockaddr *)&a, sizeof a) != 0 || getsockname(fd, (sockaddr *)&a, &len) != 0)
-                throw std::runtime_error("no free TCP port on 127.0.0.1");
-            close(fd);
-            return ntohs(a.sin_port);
+            int fd[2] = {-1, -1}, port[2] = {0, 0};
+            for (int i = 0; i < 2; ++i)
+            {
+                fd[i] = ::socket(AF_INET, SOCK_STREAM, 0);
+                sockaddr_in a{};
+                a.sin_family = AF_INET;
+                a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+                socklen_t len = sizeof a;
+                if (fd[i] >= 0 && bind(fd[i], (sockaddr *)&a, sizeof a) == 0 &&
+                    getsockname(fd[i], (sockaddr *)&a, &len) == 0)
+                    port[i] = ntohs(a.sin_port);
+            }
+            for (int f : fd)
+                if (f >= 0)
+                    close(f);
+            if (port[0] == 0 || port[1] == 0)
+                throw std::runtime_error("no free TCP ports on 127.0.0.1");
+            return {port[0], port[1]};
         }
 
         void start(const std::string &name, const std::vector<std::string> &argv)
@@ -280,10 +290,11 @@ namespace ompl_scope_test
         void writeConfig()
         {
             cpus_ = std::max(1u, std::thread::hardware_concurrency());
+            const auto ports = freePorts();
             std::ofstream c(conf());
             c << "ClusterName=omplscopetest\n"
               << "SlurmctldHost=localhost(127.0.0.1)\n"
-              << "SlurmctldPort=" << freePort() << "\nSlurmdPort=" << freePort() << "\n"
+              << "SlurmctldPort=" << ports.first << "\nSlurmdPort=" << ports.second << "\n"
               << "SlurmUser=root\nSlurmdUser=root\n"
               << "AuthType=auth/munge\nCredType=cred/munge\nAuthInfo=socket=" << socket() << "\n"
               << "StateSaveLocation=" << root_ << "/state\nSlurmdSpoolDir=" << root_ << "/spool\n"

@@ -38,9 +38,12 @@ namespace
         return s;
     }
 
+    /** A line of the test's account, with the seconds since the first one. */
     void report(const std::string &line)
     {
-        std::cout << "[slurm] " << line << std::endl;
+        static const auto t0 = std::chrono::steady_clock::now();
+        const long s = (long)std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        std::cout << "[slurm +" << s << " s] " << line << std::endl;
     }
 
     std::string describe(const std::map<std::string, std::string> &states)
@@ -127,7 +130,10 @@ namespace
                 array = m[1];
             if (std::regex_search(output, m, std::regex("submitted merge job ([0-9]+)")))
                 merge = m[1];
-            report("submitted: " + std::regex_replace(output, std::regex("\n(?=.)"), "\n[slurm]   "));
+            std::string shown = output;
+            while (!shown.empty() && shown.back() == '\n')
+                shown.pop_back();
+            report("submit.sh: " + std::regex_replace(shown, std::regex("\n"), "\n[slurm]   "));
             return {array, merge};
         }
 
