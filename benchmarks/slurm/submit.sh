@@ -52,13 +52,23 @@ done
 [ -x "$bin" ] || die "--bin: $bin is not an executable (build ompl_scope_benchmark first)"
 command -v sbatch > /dev/null || die "sbatch not found: run this on a Slurm submit host"
 bin="$(cd "$(dirname "$bin")" && pwd)/$(basename "$bin")"
+# A missing problem file would fail every task: say so here.
+in_problems=0
+for a in "${study[@]}"; do
+  case "$a" in
+    --problems) in_problems=1 ;;
+    --*) in_problems=0 ;;
+    *) [ "$in_problems" = 0 ] || [ -f "$a" ] || die "--problems: $a: no such file" ;;
+  esac
+done
 mkdir -p "$out/slurm/logs" "$out/slurm/done"
 out="$(cd "$out" && pwd)"
 
-# The study of this folder: a re-submission must be the same study, or --resume would mix runs.
-args_file="$out/slurm/study.args"
+# The study of this folder: once submitted, a re-submission must be the same study, or --resume
+# would mix runs of two studies.
+args_file="$out/slurm/study.args" jobs_file="$out/slurm/jobs"
 printf '%s\n' "shards=$shards" "${study[@]}" > "$args_file.new"
-if [ -e "$args_file" ] && ! cmp -s "$args_file" "$args_file.new"; then
+if [ -s "$jobs_file" ] && [ -e "$args_file" ] && ! cmp -s "$args_file" "$args_file.new"; then
   rm -f "$args_file.new"
   die "$args_file: $out holds another study (other arguments or shard count); use another --out"
 fi
@@ -66,7 +76,6 @@ mv "$args_file.new" "$args_file"
 
 # Jobs of an earlier submission: array tasks still queued or running would race with new ones; a
 # merge job still waiting is replaced by the new one.
-jobs_file="$out/slurm/jobs"
 if [ -s "$jobs_file" ]; then
   live="$(squeue -h -o '%F' 2> /dev/null | sort -u || true)"
   while read -r kind id _; do

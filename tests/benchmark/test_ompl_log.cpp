@@ -6,6 +6,7 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
 #include <set>
 #include <sstream>
 
@@ -142,4 +143,23 @@ TEST(Runner, ThreadsPerRunShareTheCores)
     EXPECT_EQ(threadsPerRun(2, 4), 1u);  // more runs than cores: still one each
     EXPECT_EQ(threadsPerRun(0, 2), 1u);  // core count unknown
     EXPECT_EQ(threadsPerRun(4, 0), 4u);  // jobs below 1 count as 1
+}
+
+TEST(Runner, AvailableCoresAreCappedBySlurmCpusPerTask)
+{
+    const char *was = std::getenv("SLURM_CPUS_PER_TASK");
+    const std::string saved = was ? was : "";
+    unsetenv("SLURM_CPUS_PER_TASK");
+    const unsigned mine = availableCores();  // the affinity mask's cores
+    EXPECT_GE(mine, 1u);
+    setenv("SLURM_CPUS_PER_TASK", "1", 1);
+    EXPECT_EQ(availableCores(), 1u);
+    setenv("SLURM_CPUS_PER_TASK", "100000", 1);  // more than the mask: the mask
+    EXPECT_EQ(availableCores(), mine);
+    setenv("SLURM_CPUS_PER_TASK", "x", 1);  // not a count: ignored
+    EXPECT_EQ(availableCores(), mine);
+    if (was)
+        setenv("SLURM_CPUS_PER_TASK", saved.c_str(), 1);
+    else
+        unsetenv("SLURM_CPUS_PER_TASK");
 }

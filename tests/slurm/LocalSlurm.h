@@ -274,9 +274,9 @@ namespace ompl_scope_test
                 std::ofstream(key, std::ios::binary) << bytes;
             }
             chmod(key.c_str(), 0400);
-            start("munged", {"munged", "--foreground", "--key-file=" + key, "--socket=" + socket(),
-                             "--pid-file=" + root_ + "/munge/munged.pid", "--log-file=" + root_ + "/log/munged.log",
-                             "--seed-file=" + root_ + "/munge/munged.seed"});
+            start("munged", {"munged", "--foreground", "--origin=127.0.0.1", "--key-file=" + key,
+                             "--socket=" + socket(), "--pid-file=" + root_ + "/munge/munged.pid",
+                             "--log-file=" + root_ + "/log/munged.log", "--seed-file=" + root_ + "/munge/munged.seed"});
             std::string o;
             if (!waitFor(
                     [&]

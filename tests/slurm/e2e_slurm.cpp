@@ -19,7 +19,7 @@ namespace
     const std::string kSource = OMPL_SCOPE_SOURCE_DIR;
     const std::string kBin = std::string(OMPL_SCOPE_BINARY_DIR) + "/bin/ompl_scope_benchmark";
     const std::string kSubmit = kSource + "/benchmarks/slurm/submit.sh";
-    const double kJobTimeout = 900;  // s: a whole array or a merge; the study needs about a minute
+    const double kJobTimeout = 300;  // s, per wait (a whole array, a merge); the study needs about one
 
     /** The study: 2 planners x 3 runs on the harness's tiny maze (and its oracle). */
     std::vector<std::string> studyArgs()
