@@ -280,7 +280,10 @@ namespace ompl_scope_test
             std::string o;
             if (!waitFor(
                     [&]
-                    { return shell("munge -n -S " + quote(socket()) + " | unmunge -S " + quote(socket()), o) == 0; },
+                    {
+                        return fs::exists(socket()) &&
+                               shell("munge -n -S " + quote(socket()) + " | unmunge -S " + quote(socket()), o) == 0;
+                    },
                     20))
                 throw std::runtime_error("munged does not answer on " + socket() + ": " + o + logs());
         }

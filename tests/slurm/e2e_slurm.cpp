@@ -115,15 +115,15 @@ namespace
             fs::remove_all(root_, ec);
         }
 
-        /** Runs submit.sh into out; returns the array job id ("" when none) and the merge job id. */
-        std::pair<std::string, std::string> submit(const std::string &out, std::string &output)
+        /** Runs submit.sh into out (expecting its exit code); returns the array job id ("" when none) and the merge job id. */
+        std::pair<std::string, std::string> submit(const std::string &out, std::string &output, int expectedExit = 0)
         {
             std::vector<std::string> a = {
                 "--shards", "3",  "--cpus-per-task", "1", "--sbatch",       "--time=00:15:00",
                 "--bin",    kBin, "--out",           out, "--oracle-cache", root_ + "/oracle_cache"};
             const auto s = studyArgs();
             a.insert(a.end(), s.begin(), s.end());
-            EXPECT_EQ(shell(quote(kSubmit) + join(a), output), 0) << output;
+            EXPECT_EQ(shell(quote(kSubmit) + join(a), output), expectedExit) << output;
             std::smatch m;
             std::string array, merge;
             if (std::regex_search(output, m, std::regex("submitted array job ([0-9]+)")))
@@ -205,6 +205,10 @@ TEST_F(SlurmE2E, ArrayStudyMergesToTheUnsplitRunsAndAKilledTaskReRuns)
     expectSameRuns(pass1, unsplit);
     EXPECT_TRUE(fs::exists(pass1 + "/all/table.md"));
     EXPECT_FALSE(fs::is_empty(pass1 + "/all/figures"));
+    std::string logs;
+    shell("grep -l '(1 already done)' " + pass1 + "/slurm/logs/shard-* | wc -l", logs);
+    report("oracle run by " + std::to_string(3 - std::stoi(logs)) +
+           " of the 3 tasks, taken from the cache by the others");
     // The three tasks shared one oracle cache: one whole entry, no temporary left.
     std::vector<std::string> entries;
     for (const auto &e : fs::directory_iterator(root_ + "/oracle_cache"))
@@ -217,6 +221,9 @@ TEST_F(SlurmE2E, ArrayStudyMergesToTheUnsplitRunsAndAKilledTaskReRuns)
     const std::string pass2 = root_ + "/pass2";
     const auto [array2, merge2] = submit(pass2, o);
     ASSERT_FALSE(array2.empty());
+    // Typed again while that array is in the queue: refused (two copies of a shard would race).
+    submit(pass2, o, 2);
+    EXPECT_NE(o.find("still queued or running"), std::string::npos) << o;
     const std::string victim = array2 + "_2";
     ASSERT_TRUE(waitFor([&] { return !records(pass2 + "/shard2", false).empty(); }, kJobTimeout))
         << "shard 2 finished no run";
