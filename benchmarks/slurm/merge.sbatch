@@ -12,7 +12,11 @@ for ((i = 1; i <= n; ++i)); do
 done
 tmp="$out/all.tmp.${SLURM_JOB_ID:-$$}"
 rm -rf "$tmp"
-"$bin" --merge "${dirs[@]}" --out "$tmp" "$@"
+"$bin" --merge "${dirs[@]}" --out "$tmp" "$@" || {
+  rc=$?
+  rm -rf "$tmp"
+  exit "$rc"
+}
 if [ -e "$out/all" ]; then mv "$out/all" "$tmp.old"; fi
 mv "$tmp" "$out/all"
 rm -rf "$tmp.old"
