@@ -86,6 +86,16 @@ namespace ompl_scope_test
             // world-writable on the way.
             for (const auto &d : {root_, root_ + "/munge"})
                 chmod(d.c_str(), 0755);
+            // A test run inside a Slurm allocation must not hand its job's settings to sbatch.
+            std::vector<std::string> inherited;
+            for (char **e = environ; *e; ++e)
+            {
+                const std::string v = *e;
+                if (v.rfind("SLURM_", 0) == 0 || v.rfind("SBATCH_", 0) == 0 || v.rfind("SALLOC_", 0) == 0)
+                    inherited.push_back(v.substr(0, v.find('=')));
+            }
+            for (const auto &name : inherited)
+                unsetenv(name.c_str());
             try
             {
                 startMunge();
