@@ -17,6 +17,7 @@ rm -rf "$tmp"
   rm -rf "$tmp"
   exit "$rc"
 }
+cp "$out/slurm/command.txt" "$tmp/command.txt"
 if [ -e "$out/all" ]; then mv "$out/all" "$tmp.old"; fi
 mv "$tmp" "$out/all"
 rm -rf "$tmp.old"

@@ -23,6 +23,7 @@ die() {
 }
 
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
+command_line="benchmarks/slurm/submit.sh$(printf ' %q' "$@")"
 shards="" out="" cpus=2 figures=()
 bin="${OMPL_SCOPE_BENCHMARK:-$here/../../build/bin/ompl_scope_benchmark}"
 sbatch_args=() study=()
@@ -73,6 +74,8 @@ if [ -s "$jobs_file" ] && [ -e "$args_file" ] && ! cmp -s "$args_file" "$args_fi
   die "$args_file: $out holds another study (other arguments or shard count); use another --out"
 fi
 mv "$args_file.new" "$args_file"
+# How the study was made, for the merged folder (as ompl_scope_benchmark writes command.txt).
+echo "$command_line" > "$out/slurm/command.txt"
 
 # Jobs of an earlier submission: array tasks still queued or running would race with new ones; a
 # merge job still waiting is replaced by the new one.

@@ -204,6 +204,9 @@ TEST_F(SlurmE2E, ArrayStudyMergesToTheUnsplitRunsAndAKilledTaskReRuns)
     ASSERT_EQ(merged1.at(merge1), "COMPLETED");
     expectSameRuns(pass1, unsplit);
     EXPECT_TRUE(fs::exists(pass1 + "/all/table.md"));
+    std::ifstream command(pass1 + "/all/command.txt");
+    std::string line;
+    EXPECT_TRUE(std::getline(command, line) && line.rfind("benchmarks/slurm/submit.sh --shards 3 ", 0) == 0) << line;
     EXPECT_FALSE(fs::is_empty(pass1 + "/all/figures"));
     std::string logs;
     shell("grep -l '(1 already done)' " + pass1 + "/slurm/logs/shard-* | wc -l", logs);
