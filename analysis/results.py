@@ -245,7 +245,10 @@ def main(argv):
     negative = os.path.join(ROOT, "benchmarks", "results", "negative.md")
     if os.path.exists(negative):
         with open(negative) as f:
-            doc += ["## Measured and left off", "", f.read().strip(), ""]
+            text = f.read().strip().split("\n")
+        if text and text[0].startswith("# "):
+            text = text[1:]  # its own title: the section's heading replaces it
+        doc += ["## Measured and left off", "", "\n".join(text).strip(), ""]
     tmp = f"{out}.tmp.{os.getpid()}"
     with open(tmp, "w") as f:
         f.write("\n".join(doc).rstrip() + "\n")
