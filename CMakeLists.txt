@@ -53,7 +53,8 @@ if(OMPL_SCOPE_HARNESS)
   add_library(ompl_scope_harness STATIC ${OMPL_SCOPE_HARNESS})
   target_link_libraries(ompl_scope_harness PUBLIC ompl_scope)
   target_include_directories(ompl_scope_harness PUBLIC ${CMAKE_SOURCE_DIR}/benchmarks)
-  target_compile_definitions(ompl_scope_harness PUBLIC OMPL_SCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  target_compile_definitions(ompl_scope_harness PUBLIC OMPL_SCOPE_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+    OMPL_SCOPE_VERSION="${PROJECT_VERSION}")
 endif()
 
 # Executables: one per benchmarks/*.cpp file.
@@ -106,6 +107,7 @@ if(OMPL_SCOPE_BUILD_TESTS)
     gtest_discover_tests(${name} PROPERTIES LABELS ${labels} DISCOVERY_TIMEOUT 60)
   endforeach()
   include(${CMAKE_SOURCE_DIR}/tests/api/headers.cmake)
+  include(${CMAKE_SOURCE_DIR}/tests/plannerarena/plannerarena.cmake)
 endif()
 
 # ---- Fuzzing (tests/fuzz, see its README) ----------------------------------------------------

@@ -3,6 +3,9 @@ import math
 import os
 import sqlite3
 
+# ompl::base::PlannerStatus::CRASH, the status OMPL (and the harness) logs for a run that crashed.
+CRASH = 7
+
 
 def connect(db):
     if not os.path.exists(db):

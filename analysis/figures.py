@@ -45,9 +45,9 @@ def save(fig, path):
 
 def coverage_figures(con, allruns, outdir):
     prog = {}
-    for r in con.execute("SELECT runid, time, coverage FROM progress ORDER BY runid, time"):
-        if r["coverage"] is not None:
-            prog.setdefault(r["runid"], []).append((r["time"], r["coverage"]))
+    for r in con.execute("SELECT runid, time, coverage_m3 FROM progress ORDER BY runid, time"):
+        if r["coverage_m3"] is not None:
+            prog.setdefault(r["runid"], []).append((r["time"], r["coverage_m3"]))
     for scene in sorted({r["scene"] for r in allruns}):
         srs = [r for r in allruns if r["scene"] == scene and r["runid"] in prog]
         if not srs:
@@ -96,7 +96,7 @@ def planning_boxplot(allruns, rundir, outdir):
             for r in allruns:
                 if r["scene"] == scene and r["planner"] == p:
                     v = read_planning_ms(os.path.join(rundir, scene, p, str(r.get("run_index") or 0)))
-                    vals += v if v is not None else [r["planning_ms_mean"]]
+                    vals += v if v is not None else [r["planning_time_mean_ms"]]
             vals = [max(v, 1e-3) for v in vals if v is not None]
             if vals:
                 data.append(vals)
@@ -184,7 +184,7 @@ def trajectory_figures(allruns, rundir, outdir):
 def stage_figure(allruns, outdir):
     planners = order_planners({r["planner"] for r in allruns})
     planners = sorted(planners, key=lambda p: (p != "scope", planners.index(p)))
-    stages = sorted({k for r in allruns for k in r if k.startswith("stage_") and k.endswith("_ms")
+    stages = sorted({k for r in allruns for k in r if k.startswith("stage_") and k.endswith("_mean_ms")
                      and r[k] is not None})
     if not stages:
         return
@@ -199,7 +199,7 @@ def stage_figure(allruns, outdir):
         vals = np.array(vals)
         if not vals.any():
             continue
-        ax.bar(planners, vals, bottom=bottom, label=s[len("stage_"):-len("_ms")], color=plt.cm.tab20(i % 20))
+        ax.bar(planners, vals, bottom=bottom, label=s[len("stage_"):-len("_mean_ms")], color=plt.cm.tab20(i % 20))
         bottom += vals
     ax.set_ylabel("mean time per planning iteration (ms)")
     ax.set_title("planning time by stage (all scenes)")
@@ -214,8 +214,8 @@ def ablation_figure(allruns, outdir):
     if len(variants) < 2 or "scope" not in variants:
         return
     fig, axes = plt.subplots(1, 2, figsize=(10, 4))
-    for ax, key, label in ((axes[0], "exploration_time", "exploration time (s)"),
-                           (axes[1], "planning_ms_mean", "planning time per iteration (ms)")):
+    for ax, key, label in ((axes[0], "exploration_time_s", "exploration time (s)"),
+                           (axes[1], "planning_time_mean_ms", "planning time per iteration (ms)")):
         means, stds = [], []
         for p in variants:
             xs = [r[key] for r in allruns if r["planner"] == p and r[key] is not None]

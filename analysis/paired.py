@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Paired comparison of planners (or variants) over the seeds they share.
 
-Usage: paired.py DB[,DB...]:PLANNER DB[,DB...]:PLANNER [...] [--metric exploration_time]
+Usage: paired.py DB[,DB...]:PLANNER DB[,DB...]:PLANNER [...] [--metric exploration_time_s]
 
 Each argument names results.db files of ompl_scope_benchmark (several: studies of other seeds,
 e.g. one with --seed 11) and a planner label in them (the same database may appear in several
@@ -28,8 +28,8 @@ def load(spec, metric):
             raise SystemExit(f"{db}: runs have no column '{metric}'")
         n = 0
         for r in common.runs(con):
-            if r["planner"] != planner:
-                continue
+            if r["planner"] != planner or r.get("status") == common.CRASH:
+                continue  # a crashed run has no metric to pair
             if r["run_seed"] is None or r[metric] is None:
                 raise SystemExit(f"{db}: run {r['runid']} of {planner}: run_seed or {metric} missing")
             key = (r["scene"], int(r["run_seed"]))
@@ -43,7 +43,7 @@ def load(spec, metric):
 
 
 def main(argv):
-    args, metric = [], "exploration_time"
+    args, metric = [], "exploration_time_s"
     it = iter(argv[1:])
     for a in it:
         if a == "--metric":

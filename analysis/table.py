@@ -4,8 +4,8 @@
 Writes OUTDIR/table.md and OUTDIR/table.csv. Columns: exploration time (s), computation per
 planning iteration (ms; pooled over all iterations of all runs), flight speed (m/s), path length
 (m), coverage (m^3), each mean and std over runs; successes / runs (solved = exploration
-completed); T / T_oracle (mean of the per-run ratios
-of the completed runs); T_oracle of the scene.
+completed; a crashed run, OMPL's status Crash, counts as a run and is named); T / T_oracle
+(mean of the per-run ratios of the completed runs); T_oracle of the scene.
 """
 import csv
 import math
@@ -13,18 +13,23 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-from common import connect, experiments, mean_std, order_planners, runs  # noqa: E402
+from common import CRASH, connect, experiments, mean_std, order_planners, runs  # noqa: E402
 
 
 def pooled_compute(rs):
     """Mean and std of planning ms over every iteration, from per-run mean, std and count."""
-    n = sum((r.get("iterations") or 0) for r in rs)
+    n = sum((r.get("planning_iterations") or 0) for r in rs)
     if n == 0:
         return None, None
-    m = sum(r["planning_ms_mean"] * r["iterations"] for r in rs if r.get("iterations")) / n
-    sq = sum((r["planning_ms_std"] ** 2 + r["planning_ms_mean"] ** 2) * r["iterations"]
-             for r in rs if r.get("iterations")) / n
+    m = sum(r["planning_time_mean_ms"] * r["planning_iterations"] for r in rs if r.get("planning_iterations")) / n
+    sq = sum((r["planning_time_std_ms"] ** 2 + r["planning_time_mean_ms"] ** 2) * r["planning_iterations"]
+             for r in rs if r.get("planning_iterations")) / n
     return m, math.sqrt(max(0.0, sq - m * m))
+
+
+def success_cell(r):
+    cell = f"{r['success']}/{r['runs']}"
+    return cell + (f" ({r['crashed']} crashed)" if r["crashed"] else "")
 
 
 def fmt(m, s=None, digits=2):
@@ -42,22 +47,23 @@ def main():
     allruns = runs(con)
     rows = []
     for scene in sorted(exps):
-        t_oracle = exps[scene].get("t_oracle")
-        observable = exps[scene].get("observable_volume")
+        t_oracle = exps[scene].get("oracle_exploration_time_s")
+        observable = exps[scene].get("observable_volume_m3")
         srs = [r for r in allruns if r["scene"] == scene]
         for planner in order_planners({r["planner"] for r in srs}):
             rs = [r for r in srs if r["planner"] == planner]
             g = lambda k: [r.get(k) for r in rs]  # noqa: E731
-            t = mean_std(g("exploration_time"))
+            t = mean_std(g("exploration_time_s"))
             c = pooled_compute(rs)
-            v = mean_std(g("flight_speed"))
-            p = mean_std(g("path_length"))
-            cov = mean_std(g("coverage_m3"))
+            v = mean_std(g("flight_speed_mps"))
+            p = mean_std(g("path_length_m"))
+            cov = mean_std(g("final_coverage_m3"))
             # A run cut off by the time limit has no exploration time to compare: completed only.
-            ratio = mean_std([r.get("t_over_oracle") for r in rs if r.get("solved")])
+            ratio = mean_std([r.get("exploration_time_over_oracle") for r in rs if r.get("solved")])
             succ = sum(1 for r in rs if r.get("solved"))
+            crashed = sum(1 for r in rs if r.get("status") == CRASH)
             coll = sum((r.get("collisions") or 0) for r in rs)
-            rows.append(dict(scene=scene, method=planner, runs=len(rs), success=succ,
+            rows.append(dict(scene=scene, method=planner, runs=len(rs), success=succ, crashed=crashed,
                              time_mean=t[0], time_std=t[1], compute_mean=c[0], compute_std=c[1],
                              speed_mean=v[0], speed_std=v[1], path_mean=p[0], path_std=p[1],
                              coverage_mean=cov[0], coverage_std=cov[1], t_over_oracle=ratio[0],
@@ -87,10 +93,10 @@ def main():
         lines.append(f"| {scene} | {r['method']} | {fmt(r['time_mean'], r['time_std'])} | "
                      f"{fmt(r['compute_mean'], r['compute_std'])} | {fmt(r['speed_mean'], r['speed_std'])} | "
                      f"{fmt(r['path_mean'], r['path_std'])} | {fmt(r['coverage_mean'], r['coverage_std'], 1)} | "
-                     f"{fmt(r['coverage_of_observable'], None, 1)} | {r['success']}/{r['runs']} | {fmt(r['t_over_oracle'], r['t_over_oracle_std'])} |")
+                     f"{fmt(r['coverage_of_observable'], None, 1)} | {success_cell(r)} | {fmt(r['t_over_oracle'], r['t_over_oracle_std'])} |")
     notes = ("\nMean ± std over runs; compute = planning time per iteration (wall clock, pooled over "
              "iterations); success = exploration completed (no reachable frontier left) within the "
-             "time limit; T_oracle = exploration time of the known-map oracle (a heuristic reference, "
+             "time limit (a crashed run counts as a run); T_oracle = exploration time of the known-map oracle (a heuristic reference, "
              "not a bound: ratios below 1 are possible); observable = what rays from every reachable "
              "viewpoint in the task box can cross or hit (ompl_scope_scene_info, recorded by the oracle "
              "run), the ceiling of the coverage column.\n")

@@ -99,7 +99,8 @@ namespace
             for (const auto &r : findRecords(d))
             {
                 const std::string dst = runDir(out, r.problem, r.label, r.run);
-                if (fs::exists(recordPath(dst)))
+                // A finished run wins over a crashed one of another input.
+                if (fs::exists(recordPath(dst)) || (r.crashed && fs::exists(crashRecordPath(dst))))
                 {
                     if (r.label != "oracle")
                         std::fprintf(stderr,
@@ -108,11 +109,14 @@ namespace
                     continue;
                 }
                 fs::create_directories(dst);
+                fs::remove(crashRecordPath(dst));
                 for (const auto &f : fs::directory_iterator(r.dir))
-                    if (f.path().filename() != "record.log")
+                    if (f.path() != fs::path(r.file))
                         fs::copy(f.path(), fs::path(dst) / f.path().filename(),
                                  fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-                fs::copy_file(recordPath(r.dir), recordPath(dst), fs::copy_options::overwrite_existing);
+                // The record last: it marks the run as there.
+                fs::copy_file(r.file, fs::path(dst) / fs::path(r.file).filename(),
+                              fs::copy_options::overwrite_existing);
                 ++copied;
             }
         }

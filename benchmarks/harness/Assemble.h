@@ -23,15 +23,38 @@ namespace ompl_scope
             int run{0};
             /** \brief Run folder. */
             std::string dir;
+            /** \brief The record file: recordPath(dir), or crashRecordPath(dir) for a crashed run. */
+            std::string file;
+            /** \brief True for a crashed run's record. */
+            bool crashed{false};
         };
 
-        /** \brief Every record under <out>/runs (sorted by problem, label, run). */
+        /** \brief The record a run whose process died leaves instead of recordPath(dir) (so that
+            --resume runs it again). */
+        std::string crashRecordPath(const std::string &dir);
+
+        /** \brief Writes crashRecordPath(job.dir): the run with OMPL's crash status
+            (ompl::base::PlannerStatus::CRASH), not solved, the wall time until it died, its index,
+            seed and why (terminated_by), every other property missing. */
+        void writeCrashRecord(const Job &job, const std::string &why, double wallSeconds);
+
+        /** \brief Progress property names of a record (the first is the simulated time). The
+            assembled log adds coverage_observable_fraction when the problem's observable volume is
+            known. */
+        const std::vector<std::string> &progressNames();
+
+        /** \brief Every record under <out>/runs (sorted by problem, label, run); a finished run's
+            record wins over a crash record in the same folder. */
         std::vector<RecordRef> findRecords(const std::string &out);
 
         /** \brief The log of one problem from its records (all of one problem): header and planner
-            settings from the records Benchmark wrote, planners sorted by label, runs by index,
-            t_over_oracle added to every run and t_oracle to the experiment when an "oracle"
-            record is among them. */
+            settings from the records Benchmark wrote (a crash record's only when nothing else is
+            there), planners sorted by label, runs by index. Progress is put on one grid for all
+            runs: every whole simulated second up to the longest run's end, a run that ended
+            earlier holding its final values. With an "oracle" record, the experiment gets
+            oracle_exploration_time_s (when it completed) and observable_volume_m3, every run
+            exploration_time_over_oracle and final_coverage_observable_fraction, every progress
+            sample coverage_observable_fraction. */
         OmplLog assembleLog(const std::vector<RecordRef> &records);
 
         /** \brief Writes <out>/<problem>.log atomically for every problem of records; returns the

@@ -1,5 +1,6 @@
 #include "harness/RunOne.h"
 
+#include "harness/Assemble.h"
 #include "harness/OmplLog.h"
 #include "harness/RunOutputs.h"
 #include "ompl_scope/sim/ExplorationSetup.h"
@@ -30,65 +31,76 @@ namespace ompl_scope
                 return b;
             }
 
-            /** Exploration metrics as run properties; every name is an SQL-safe word. */
+            /** Exploration metrics as run properties. Every name is an SQL-safe word that says what
+                it is and ends in its unit; none is an experiment or progress property's name too
+                (Planner Arena joins the three tables, and a shared name hides one of them). */
             void addProperties(ompl::tools::Benchmark::RunProperties &run, const Job &job, const ExplorationResult &r)
             {
                 const SeriesStats plan = SeriesStats::of(r.planning_ms), total = SeriesStats::of(r.total_ms);
-                run["completed BOOLEAN"] = r.completed ? "1" : "0";
+                run["exploration_completed BOOLEAN"] = r.completed ? "1" : "0";
                 run["terminated_by VARCHAR(32)"] = r.terminated_by;
-                run["exploration_time REAL"] = num(r.exploration_time_s);
-                run["planning_ms_mean REAL"] = num(plan.mean);
-                run["planning_ms_std REAL"] = num(plan.std);
-                run["planning_ms_p95 REAL"] = num(plan.p95);
-                run["planning_ms_max REAL"] = num(plan.max);
+                run["exploration_time_s REAL"] = num(r.exploration_time_s);
+                run["wall_time_s REAL"] = num(r.wall_time_s);
+                run["planning_time_mean_ms REAL"] = num(plan.mean);
+                run["planning_time_std_ms REAL"] = num(plan.std);
+                run["planning_time_p95_ms REAL"] = num(plan.p95);
+                run["planning_time_max_ms REAL"] = num(plan.max);
                 // Iterations that planned anew (without the planner's Keep answers).
                 const SeriesStats replan = SeriesStats::of(r.replan_ms);
                 run["replans INTEGER"] = std::to_string(r.replan_ms.size());
-                run["replan_ms_mean REAL"] = num(replan.mean);
-                run["replan_ms_p95 REAL"] = num(replan.p95);
-                run["total_ms_mean REAL"] = num(total.mean);
+                run["replan_time_mean_ms REAL"] = num(replan.mean);
+                run["replan_time_p95_ms REAL"] = num(replan.p95);
+                run["cycle_time_mean_ms REAL"] = num(total.mean);
                 for (const auto &kv : r.stage_ms)
-                    run["stage_" + sqlName(kv.first) + "_ms REAL"] =
+                    run["stage_" + sqlName(kv.first) + "_mean_ms REAL"] =
                         num(r.iterations ? kv.second.first / r.iterations : 0.0);
                 for (const auto &kv : r.perception_ms)
-                    run["perception_" + sqlName(kv.first) + "_ms REAL"] = num(r.frames ? kv.second / r.frames : 0.0);
-                run["flight_speed REAL"] = num(r.meanSpeed());
-                run["path_length REAL"] = num(r.path_length_m);
-                run["coverage_m3 REAL"] = num(r.coverage_m3);
-                run["coverage_fraction REAL"] =
+                    run["perception_" + sqlName(kv.first) + "_mean_ms REAL"] =
+                        num(r.frames ? kv.second / r.frames : 0.0);
+                run["flight_speed_mps REAL"] = num(r.meanSpeed());
+                run["path_length_m REAL"] = num(r.path_length_m);
+                run["final_coverage_m3 REAL"] = num(r.coverage_m3);
+                run["final_coverage_task_box_fraction REAL"] =
                     num(r.task_box_volume_m3 > 0 ? r.coverage_m3 / r.task_box_volume_m3 : 0.0);
                 run["collisions INTEGER"] = std::to_string(r.collisions);
-                run["iterations INTEGER"] = std::to_string(r.iterations);
+                run["planning_iterations INTEGER"] = std::to_string(r.iterations);
                 run["frames INTEGER"] = std::to_string(r.frames);
                 run["failed_goals INTEGER"] = std::to_string(r.failed_goals);
                 run["blocked_paths INTEGER"] = std::to_string(r.blocked_paths);
-                run["frontier_left INTEGER"] = std::to_string(r.frontier_cells_left);
+                run["frontier_cells_left INTEGER"] = std::to_string(r.frontier_cells_left);
                 run["loiters INTEGER"] = std::to_string(r.loiters);
-                run["sim_wall_time REAL"] = num(r.wall_time_s);
-                run["peak_rss REAL"] = num(r.peak_rss_mb);
+                run["peak_rss_mb REAL"] = num(r.peak_rss_mb);
                 run["run_index INTEGER"] = std::to_string(job.run);
                 run["run_seed INTEGER"] = std::to_string(job.seed);
-                run["deterministic BOOLEAN"] = job.deterministic ? "1" : "0";
             }
 
-            /** Coverage over simulated time, one sample per simulated second (and the last frame):
-                unlike Benchmark's wall-clock polling it repeats exactly in deterministic mode. */
+            /** Progress over simulated time on the grid t = 0, 1, 2, ... s (the state at the last
+                frame at or before each t), then the final state at the run's exploration time:
+                unlike Benchmark's wall-clock polling it repeats exactly in deterministic mode (but
+                for the planning time, a wall-clock measure), and the assembled log extends every
+                run to a common horizon (padProgress). */
             void replaceProgress(LogPlanner &pl, const ExplorationResult &r)
             {
-                pl.progressNames = {"coverage REAL", "coverage_fraction REAL", "time REAL"};
+                pl.progressNames = progressNames();
+                const double box = r.task_box_volume_m3 > 0 ? r.task_box_volume_m3 : 1.0;
+                auto sample = [&](double t, double cov, double path, double plan, std::size_t frontier) {
+                    return std::vector<std::string>{num(t),    num(cov),  num(cov / box),
+                                                    num(path), num(plan), std::to_string(frontier)};
+                };
                 std::vector<std::vector<std::string>> samples;
-                double nextT = 0.0, lastT = -1.0;
-                for (std::size_t i = 0; i < r.coverage.size(); ++i)
+                const double end = r.exploration_time_s;
+                std::size_t i = 0;
+                for (double k = 0.0; k < end - 1e-6 && !r.progress.empty(); k += 1.0)
                 {
-                    const auto &c = r.coverage[i];
-                    const bool last = i + 1 == r.coverage.size();
-                    if ((c.first + 1e-9 < nextT && !last) || c.first <= lastT + 1e-6)
-                        continue;
-                    const double frac = r.task_box_volume_m3 > 0 ? c.second / r.task_box_volume_m3 : 0.0;
-                    samples.push_back({num(c.second), num(frac), num(c.first)});
-                    lastT = c.first;
-                    nextT = std::floor(c.first + 1e-9) + 1.0;
+                    while (i + 1 < r.progress.size() && r.progress[i + 1].t <= k + 1e-9)
+                        ++i;
+                    const ProgressSample &p = r.progress[i];
+                    samples.push_back(sample(k, p.coverage_m3, p.path_length_m, p.planning_s, p.frontier_cells));
                 }
+                double planning = 0.0;
+                for (double ms : r.planning_ms)
+                    planning += ms / 1000.0;
+                samples.push_back(sample(end, r.coverage_m3, r.path_length_m, planning, r.frontier_cells_left));
                 pl.progress = {samples};
             }
 
@@ -138,10 +150,10 @@ namespace ompl_scope
             b.addPlanner(planner);
             b.addExperimentParameter("deterministic", "BOOLEAN", job.deterministic ? "1" : "0");
             const double limit = job.timeLimit > 0 ? job.timeLimit : setup.problem().time_limit;
-            b.addExperimentParameter("sim_time_limit", "REAL", num(limit));
+            b.addExperimentParameter("sim_time_limit_s", "REAL", num(limit));
             const Box3 &tb = setup.problem().task_box;
             const Eigen::Vector3d ext = tb.max - tb.min;
-            b.addExperimentParameter("task_box_volume", "REAL", num(ext.x() * ext.y() * ext.z()));
+            b.addExperimentParameter("task_box_volume_m3", "REAL", num(ext.x() * ext.y() * ext.z()));
             if (job.planner.base == "oracle")
             {
                 // The oracle knows the truth, and runs once per scene (cached): it also records
@@ -152,7 +164,7 @@ namespace ompl_scope
                 oo.vfov_deg = setup.problem().sensor.vfov_deg;
                 const ObservabilityReport obs =
                     analyseObservability(*setup.simulator().scene().truth, tb, setup.problem().start, oo);
-                b.addExperimentParameter("observable_volume", "REAL", num(obs.observable_m3));
+                b.addExperimentParameter("observable_volume_m3", "REAL", num(obs.observable_m3));
             }
             std::filesystem::create_directories(job.dir);
             b.setPostRunEvent(

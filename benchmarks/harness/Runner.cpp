@@ -1,5 +1,6 @@
 #include "harness/Runner.h"
 
+#include "harness/Assemble.h"
 #include "harness/RunOne.h"
 
 #include <fcntl.h>
@@ -122,6 +123,7 @@ namespace ompl_scope
                 {
                     std::error_code ec;
                     std::filesystem::remove(recordPath(todo[next].dir), ec);
+                    std::filesystem::remove(crashRecordPath(todo[next].dir), ec);
                     Job job = todo[next];
                     job.threads = threadsPerRun(std::thread::hardware_concurrency(), jobs);
                     const pid_t pid = launch(self, job, maps, runTimeout);
@@ -135,8 +137,9 @@ namespace ompl_scope
                 if (pid > 0 && running.count(pid))
                 {
                     const Job &job = todo[running[pid].first];
-                    busySeconds +=
+                    const double wall =
                         std::chrono::duration<double>(std::chrono::steady_clock::now() - running[pid].second).count();
+                    busySeconds += wall;
                     running.erase(pid);
                     const bool ok =
                         WIFEXITED(status) && WEXITSTATUS(status) == 0 && std::filesystem::exists(recordPath(job.dir));
@@ -151,6 +154,8 @@ namespace ompl_scope
                                                                       "exit " + std::to_string(WEXITSTATUS(status));
                         res.failed.push_back(job.problem + "/" + job.planner.label + "/" + std::to_string(job.run) +
                                              " (" + why + ", see " + job.dir + "/child.log)");
+                        // In the log as OMPL logs a crashed run, so that the tables count it.
+                        writeCrashRecord(job, why, wall);
                         std::fprintf(stderr, "\n[benchmark] run failed: %s\n", res.failed.back().c_str());
                     }
                     bar();

@@ -16,7 +16,7 @@ namespace ompl_scope
         {
             /** \brief Runs that left a record. */
             std::size_t finished{0};
-            /** \brief Runs that crashed or failed (no record). */
+            /** \brief Runs that crashed or failed (no record; a crash record instead). */
             std::vector<std::string> failed;
             /** \brief True when SIGINT/SIGTERM stopped the batch early. */
             bool interrupted{false};
@@ -28,8 +28,8 @@ namespace ompl_scope
         unsigned threadsPerRun(unsigned cores, int jobs);
 
         /** \brief Runs each job as "self --run-one ..." (stdout and stderr into <dir>/child.log), at
-            most jobs at a time. A child that exits without a record counts as failed and does not
-            stop the others. onFinished(job) runs in this process after each finished run (the log
+            most jobs at a time. A child that exits without a record counts as failed, leaves a
+            crash record (writeCrashRecord) and does not stop the others. onFinished(job) runs in this process after each finished run (the log
             re-assembly). SIGINT/SIGTERM: no new runs start, running ones get SIGINT, and the batch
             returns once they are gone. Progress (finished / total, failures, ETA) goes to stderr. */
         BatchResult runBatch(const std::string &self, const std::vector<Job> &todo, std::size_t alreadyDone, int jobs,

@@ -39,6 +39,21 @@ namespace ompl_scope
         int hint{0};
     };
 
+    /** \brief The state of a run at one frame: what the benchmark log samples as progress. */
+    struct ProgressSample
+    {
+        /** \brief Simulated time (s). */
+        double t;
+        /** \brief Coverage (m^3). */
+        double coverage_m3;
+        /** \brief Path flown so far (m). */
+        double path_length_m;
+        /** \brief Wall-clock planning time of the iterations so far (s). */
+        double planning_s;
+        /** \brief Frontier cells on the map. */
+        std::size_t frontier_cells;
+    };
+
     /** \brief Summary statistics of a series. */
     struct SeriesStats
     {
@@ -112,6 +127,8 @@ namespace ompl_scope
         std::vector<GoalRecord> goals;
         /** \brief (t, coverage m^3) at every frame. */
         std::vector<std::pair<double, double>> coverage;
+        /** \brief The run's state at every frame (the frame's coverage, before its planning). */
+        std::vector<ProgressSample> progress;
         /** \brief Mean flight speed (m/s). */
         double meanSpeed() const { return exploration_time_s > 0 ? path_length_m / exploration_time_s : 0.0; }
     };

@@ -154,6 +154,7 @@ namespace ompl_scope
         // Own stream for the charged latency, so that it does not shift the sensor noise draws.
         std::mt19937 latencyRng(options_.seed * 2654435761u + 12345u);
         double lastCoverage = 0.0, lastProgressT = 0.0;
+        double planningS = 0.0;  // wall-clock planning time so far, for the progress samples
         int consecutiveFailures = 0;
         int loiterStreak = 0;  // guard firings in a row without loiter_gain of coverage since the first
         double loiterStreakCoverage = 0.0;
@@ -214,6 +215,7 @@ namespace ompl_scope
 
             const double cov = map_->coverage();
             res.coverage.emplace_back(t, cov);
+            res.progress.push_back(ProgressSample{t, cov, res.path_length_m, planningS, frontier_->frontierCells()});
             res.trajectory.push_back(FlownSample{t, s.p, s.yaw, s.v});
             planner.reportProgress(cov, t);
             if (options_.progress && std::floor(t) != std::floor(t + frameDt))
@@ -288,6 +290,7 @@ namespace ompl_scope
                 }
                 const double wallMs = msSince(tPlan);
                 res.planning_ms.push_back(wallMs);
+                planningS += wallMs / 1000.0;
                 if (pr.status != PlanResult::Status::Keep)
                     res.replan_ms.push_back(wallMs);
                 res.total_ms.push_back(wallMs + mappingMs + frontierMs);

@@ -62,17 +62,17 @@ namespace
                 for (const auto &kv : p.runs[i])
                 {
                     const std::string &k = kv.first;
-                    const bool wall = k == "time REAL" || k == "memory REAL" || k == "coverage REAL" ||
-                                      k == "sim_time REAL" || k == "sim_wall_time REAL" || k == "peak_rss REAL" ||
-                                      k.rfind("planning_ms_", 0) == 0 || k.rfind("replan_ms_", 0) == 0 ||
-                                      k.rfind("total_ms_", 0) == 0 || k.rfind("stage_", 0) == 0 ||
-                                      k.rfind("perception_", 0) == 0;
+                    const bool wall = k == "time REAL" || k == "memory REAL" || k == "wall_time_s REAL" ||
+                                      k == "peak_rss_mb REAL" || k.rfind("planning_time_", 0) == 0 ||
+                                      k.rfind("replan_time_", 0) == 0 || k.rfind("cycle_time_", 0) == 0 ||
+                                      k.rfind("stage_", 0) == 0 || k.rfind("perception_", 0) == 0;
                     if (!wall)
                         v += k + "=" + kv.second + ";";
                 }
                 for (const auto &s : p.progress.at(i))
-                    for (const auto &x : s)
-                        v += x + ",";
+                    for (std::size_t c = 0; c < s.size(); ++c)
+                        if (p.progressNames.at(c) != "planning_time_so_far_s REAL")  // wall clock
+                            v += s[c] + ",";
                 out[p.name + "/" + p.runs[i].at("run_index INTEGER")] = v;
             }
         return out;
@@ -112,8 +112,8 @@ TEST_F(BenchmarkE2E, LogImportsWithoutWarningAndViewsQuery)
         "n=c.execute('SELECT COUNT(*) FROM runs').fetchone()[0]\n"
         "s=c.execute('SELECT COUNT(*) FROM runs WHERE solved=1').fetchone()[0]\n"
         "p=c.execute('SELECT COUNT(*) FROM progress').fetchone()[0]\n"
-        "t=c.execute('SELECT t_oracle FROM experiments').fetchone()[0]\n"
-        "r=c.execute('SELECT MIN(t_over_oracle) FROM runs').fetchone()[0]\n"
+        "t=c.execute('SELECT oracle_exploration_time_s FROM experiments').fetchone()[0]\n"
+        "r=c.execute('SELECT MIN(exploration_time_over_oracle) FROM runs').fetchone()[0]\n"
         "print(len(b),len(e),n,s,p>0,t>0,r>0)\n";
     ASSERT_EQ(run({"/usr/bin/python3", "-c", q, db}, &out), 0);
     // 2 planners (nearest_frontier, oracle) in the views; 3 + 1 runs, all completed.
@@ -174,6 +174,13 @@ TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)
     const auto merged = deterministicRuns(root() + "/merged/bench_tiny.log");
     EXPECT_EQ(full.size(), 4u);
     EXPECT_EQ(merged.size(), full.size());
+    // One experiment for the problem, not one per shard (what Planner Arena lists as problems).
+    std::string out;
+    ASSERT_EQ(run({"/usr/bin/sqlite3", root() + "/merged/results.db",
+                   "SELECT COUNT(*), COUNT(DISTINCT name), SUM(runcount) FROM experiments"},
+                  &out),
+              0);
+    EXPECT_EQ(out, "1|1|3\n");
     for (const auto &kv : full)
     {
         ASSERT_EQ(merged.count(kv.first), 1u) << kv.first;
@@ -226,4 +233,89 @@ TEST_F(BenchmarkE2E, InterruptedStudyResumesToTheSameRuns)
         ASSERT_EQ(resumed.count(kv.first), 1u) << kv.first;
         EXPECT_EQ(resumed.at(kv.first), kv.second) << kv.first;
     }
+}
+
+TEST_F(BenchmarkE2E, DatabaseSharesNoNameBetweenExperimentsRunsAndProgress)
+{
+    // Planner Arena joins plannerConfigs, runs, experiments and progress (dplyr suffixes on shared
+    // names): a name in two of them hides one (a filter on it fails, a progress curve shows the
+    // run's final value). Only the keys it renames first, and the time of runs and progress (the
+    // app reads the latter as time.progress), may be shared.
+    const std::string q =
+        "import sqlite3,sys\n"
+        "c=sqlite3.connect(sys.argv[1])\n"
+        "cols=lambda t:{r[1] for r in c.execute('PRAGMA table_info(%s)'%t)}\n"
+        "e=cols('experiments')-{'id'}|{'experiment'}\n"
+        "p=cols('plannerConfigs')-{'id','name'}|{'planner','planner.id'}\n"
+        "r=cols('runs')-{'id'}|{'run.id'}\n"
+        "g=cols('progress')-{'time'}\n"
+        "shared=sorted((e&r)|(e&g)|(r&g)|(p&r)|(p&g)|(p&e))\n"
+        "print('shared:', ','.join(shared))\n"
+        "n=c.execute('SELECT COUNT(DISTINCT runid), COUNT(DISTINCT time), COUNT(*), "
+        "SUM(time <> ROUND(time)) FROM progress').fetchone()\n"
+        "print('grid:', n[0] * n[1] == n[2], n[3])\n"
+        "m=c.execute('SELECT MIN(d) FROM (SELECT MAX(coverage_m3) - MIN(coverage_m3) AS d "
+        "FROM progress GROUP BY runid)').fetchone()[0]\n"
+        "print('rises:', m > 0)\n";
+    std::string out;
+    ASSERT_EQ(run({"/usr/bin/python3", "-c", q, root() + "/full/results.db"}, &out), 0);
+    // Every run sampled at the same whole seconds; every coverage curve rises.
+    EXPECT_EQ(out, "shared: \ngrid: True 0\nrises: True\n");
+}
+
+TEST_F(BenchmarkE2E, KilledRunIsCountedAsCrashed)
+{
+    const std::string out = root() + "/killed";
+    const auto argv = study(out, {"--jobs", "1"});
+    const pid_t pid = fork();
+    if (pid == 0)
+    {
+        std::vector<char *> a;
+        for (const auto &s : argv)
+            a.push_back(const_cast<char *>(s.c_str()));
+        a.push_back(nullptr);
+        execv(a[0], a.data());
+        _exit(127);
+    }
+    // kill -9 the child that runs run 1 (its command line says "--run 1").
+    const auto t0 = std::chrono::steady_clock::now();
+    pid_t child = 0;
+    while (child == 0 && std::chrono::steady_clock::now() - t0 < std::chrono::seconds(120))
+    {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
+        std::ifstream f("/proc/" + std::to_string(pid) + "/task/" + std::to_string(pid) + "/children");
+        for (pid_t c; f >> c;)
+        {
+            std::ifstream cf("/proc/" + std::to_string(c) + "/cmdline");
+            std::string cmd;
+            std::getline(cf, cmd, '\1');
+            if (cmd.find(std::string("--run\0"
+                                     "1\0",
+                                     8)) != std::string::npos)
+                child = c;
+        }
+    }
+    ASSERT_GT(child, 0);
+    kill(child, SIGKILL);
+    int status = 0;
+    waitpid(pid, &status, 0);
+    ASSERT_TRUE(WIFEXITED(status));
+    EXPECT_EQ(WEXITSTATUS(status), 3);
+    // All three runs in the log, one of them with OMPL's crash status; the table counts it.
+    const OmplLog log = parseLogFile(out + "/bench_tiny.log");
+    ASSERT_EQ(log.planners.at(0).name, "geometric_nearest_frontier");
+    const auto &runs = log.planners[0].runs;
+    ASSERT_EQ(runs.size(), 3u);
+    EXPECT_EQ(runs[1].at("status ENUM"), "7");
+    EXPECT_EQ(runs[1].at("run_index INTEGER"), "1");
+    EXPECT_EQ(runs[0].at("status ENUM"), "6");
+    std::string table;
+    std::ifstream tf(out + "/table.md");
+    std::getline(tf, table, '\0');
+    EXPECT_NE(table.find("| 2/3 (1 crashed) |"), std::string::npos) << table;
+    // --resume runs it again: the crash record does not count as done.
+    std::string o;
+    ASSERT_EQ(run(study(out, {"--resume"}), &o), 0);
+    EXPECT_NE(o.find("4 runs (3 already done)"), std::string::npos) << o;  // with the oracle
+    EXPECT_EQ(parseLogFile(out + "/bench_tiny.log").planners[0].runs[1].at("status ENUM"), "6");
 }
