@@ -5,7 +5,7 @@
 #   run_test.sh BUILD_DIR
 #
 # Builds a small deterministic study (PLANNERARENA_PROBLEMS, default two tiny test problems;
-# PLANNERARENA_TIME_LIMIT, default 20 s) into BUILD_DIR/plannerarena/study, makes the viewer's
+# PLANNERARENA_TIME_LIMIT, default 20 s; PLANNERARENA_STUDY_ARGS, more options) into BUILD_DIR/plannerarena/study, makes the viewer's
 # database from its logs plus a copy of them under a second version label (the Regression page
 # compares versions and draws nothing for one), starts the app on 127.0.0.1, and opens Overall
 # performance (exploration time, final coverage), Progress (coverage) and Regression. Fails on any
@@ -22,6 +22,7 @@ work="$build/plannerarena"
 art="$work/artifacts"
 problems="${PLANNERARENA_PROBLEMS:-$src/tests/data/bench_tiny.yaml $src/tests/data/maze_small.yaml}"
 limit="${PLANNERARENA_TIME_LIMIT:-20}"
+extra="${PLANNERARENA_STUDY_ARGS:-}"  # e.g. --no-oracle for scenes whose oracle run is long
 mkdir -p "$work"
 rm -rf "$art" "$work/study" "$work/app"
 mkdir -p "$art"
@@ -32,7 +33,7 @@ step() { echo "[plannerarena] $(($(date +%s) - t0)) s: $*"; }
 step "study: $problems, time limit $limit s"
 # shellcheck disable=SC2086
 "$build/bin/ompl_scope_benchmark" --problems $problems --planners nearest_frontier,scope --runs 2 --jobs 2 \
-  --time-limit "$limit" --no-figures --oracle-cache "$work/oracle_cache" --out "$work/study" \
+  --time-limit "$limit" --no-figures --oracle-cache "$work/oracle_cache" --out "$work/study" $extra \
   > "$art/study.out" 2> "$art/study.err" || { cat "$art/study.err"; exit 1; }
 mkdir -p "$work/second_version"
 for log in "$work"/study/*.log; do
@@ -88,12 +89,14 @@ kill $app 2>/dev/null || true
 wait $app 2>/dev/null || true
 trap - EXIT
 
-# 4. The app's log: any error or warning fails, but one: Planner Arena's ui.R passes useShinyjs()
-# to navbarPage among its tabs, which Debian 12's shiny warns about at start-up.
+# 4. The app's log: any error fails, and any warning but two about the app's own code under
+# Debian 12's R packages: its ui.R passes useShinyjs() to navbarPage among the tabs (shiny), and
+# its server.R selects columns with a plain character vector (tidyselect's deprecation).
 echo "[plannerarena] app log:"
 sed 's/^/  | /' "$art/app.log"
 if grep -iE "error|warning" "$art/app.log" |
-   grep -vq "^Warning: Navigation containers expect a collection of .bslib::nav()"; then
+   grep -v -e "^Warning: Navigation containers expect a collection of .bslib::nav()" \
+     -e "^Warning: Using an external vector in selections was deprecated in tidyselect" | grep -q .; then
   echo "[plannerarena] FAIL: the app's log has errors or warnings" >&2
   rc=1
 fi
