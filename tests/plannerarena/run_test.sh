@@ -23,24 +23,29 @@ art="$work/artifacts"
 problems="${PLANNERARENA_PROBLEMS:-$src/tests/data/bench_tiny.yaml $src/tests/data/maze_small.yaml}"
 limit="${PLANNERARENA_TIME_LIMIT:-20}"
 extra="${PLANNERARENA_STUDY_ARGS:-}"  # e.g. --no-oracle for scenes whose oracle run is long
+study="${PLANNERARENA_STUDY_DIR:-}"  # an existing study's output folder instead of a new study
 mkdir -p "$work"
-rm -rf "$art" "$work/study" "$work/app"
+rm -rf "$art" "$work/app" "$work/pkg" "$work/second_version"
+[ -n "$study" ] || rm -rf "$work/study"
 mkdir -p "$art"
 t0=$(date +%s)
 step() { echo "[plannerarena] $(($(date +%s) - t0)) s: $*"; }
 
 # 1. The study (deterministic, the harness's default) and the viewer's database.
-step "study: $problems, time limit $limit s"
-# shellcheck disable=SC2086
-"$build/bin/ompl_scope_benchmark" --problems $problems --planners nearest_frontier,scope --runs 2 --jobs 2 \
-  --time-limit "$limit" --no-figures --oracle-cache "$work/oracle_cache" --out "$work/study" $extra \
-  > "$art/study.out" 2> "$art/study.err" || { cat "$art/study.err"; exit 1; }
+if [ -z "$study" ]; then
+  study="$work/study"
+  step "study: $problems, time limit $limit s"
+  # shellcheck disable=SC2086
+  "$build/bin/ompl_scope_benchmark" --problems $problems --planners nearest_frontier,scope --runs 2 --jobs 2 \
+    --time-limit "$limit" --no-figures --oracle-cache "$work/oracle_cache" --out "$study" $extra \
+    > "$art/study.out" 2> "$art/study.err" || { cat "$art/study.err"; exit 1; }
+fi
 mkdir -p "$work/second_version"
-for log in "$work"/study/*.log; do
+for log in "$study"/*.log; do
   sed '1s/^\(ompl_scope version .*\)$/\1_copy/' "$log" > "$work/second_version/$(basename "$log")"
 done
 # The copy first: the app's Overall performance page shows the last version by default.
-/usr/bin/python3 /usr/bin/ompl_benchmark_statistics "$work"/second_version/*.log "$work"/study/*.log \
+/usr/bin/python3 /usr/bin/ompl_benchmark_statistics "$work"/second_version/*.log "$study"/*.log \
   -d "$work/plannerarena.db.tmp" > "$art/import.out" 2>&1
 mv "$work/plannerarena.db.tmp" "$work/plannerarena.db"
 if grep -qi "warning\|error" "$art/import.out"; then cat "$art/import.out"; exit 1; fi
