@@ -90,14 +90,17 @@ namespace
     }
 
     /** Copies a finished run's folder, its record last: an interrupted copy is an unfinished run. */
-    void copyRun(const std::string &src, const std::string &dst)
+    void copyRun(const std::string &src, const std::string &dst, std::string record = std::string())
     {
+        if (record.empty())
+            record = recordPath(src);
+        const fs::path name = fs::path(record).filename();
         fs::create_directories(dst);
         for (const auto &f : fs::directory_iterator(src))
-            if (f.path().filename() != "record.log")
+            if (f.path().filename() != name)
                 fs::copy(f.path(), fs::path(dst) / f.path().filename(),
                          fs::copy_options::recursive | fs::copy_options::overwrite_existing);
-        fs::copy_file(recordPath(src), recordPath(dst), fs::copy_options::overwrite_existing);
+        fs::copy_file(record, fs::path(dst) / name, fs::copy_options::overwrite_existing);
     }
 
     /** Puts a finished oracle run into the cache as entry: copied under a temporary name unique to
@@ -134,7 +137,8 @@ namespace
             for (const auto &r : findRecords(d))
             {
                 const std::string dst = runDir(out, r.problem, r.label, r.run);
-                if (fs::exists(recordPath(dst)))
+                // A finished run wins over a crashed one of another input.
+                if (fs::exists(recordPath(dst)) || (r.crashed && fs::exists(crashRecordPath(dst))))
                 {
                     if (r.label != "oracle")
                         std::fprintf(stderr,
@@ -142,7 +146,8 @@ namespace
                                      r.problem.c_str(), r.label.c_str(), r.run);
                     continue;
                 }
-                copyRun(r.dir, dst);
+                fs::remove(crashRecordPath(dst));
+                copyRun(r.dir, dst, r.file);
                 ++copied;
             }
         }

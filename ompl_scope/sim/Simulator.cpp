@@ -134,6 +134,7 @@ namespace ompl_scope
         // Own stream for the charged latency, so that it does not shift the sensor noise draws.
         std::mt19937 latencyRng;
         double lastCoverage{0.0}, lastProgressT{0.0};
+        double planningS{0.0};  // wall-clock planning time so far, for the progress samples
         int consecutiveFailures{0};
         int loiterStreak{0};  // guard firings in a row without loiter_gain of coverage since the first
         double loiterStreakCoverage{0.0};
@@ -212,6 +213,7 @@ namespace ompl_scope
         }
         const double cov = map_->coverage();
         res.coverage.emplace_back(st.t, cov);
+        res.progress.push_back(ProgressSample{st.t, cov, res.path_length_m, st.planningS, frontier_->frontierCells()});
         res.trajectory.push_back(FlownSample{st.t, s.p, s.yaw, s.v});
         planner.reportProgress(cov, st.t);
         if (options_.progress && std::floor(st.t) != std::floor(st.t + st.frameDt))
@@ -290,6 +292,7 @@ namespace ompl_scope
         }
         const double wallMs = msSince(tPlan);
         res.planning_ms.push_back(wallMs);
+        st.planningS += wallMs / 1000.0;
         if (a.pr.status != PlanResult::Status::Keep)
             res.replan_ms.push_back(wallMs);
         res.total_ms.push_back(wallMs + st.mappingMs + st.frontierMs);
