@@ -89,10 +89,10 @@ def copy_figures(study, name, outdir):
 
 # Run columns by meaning, under the names the harness has used for them.
 COLUMNS = {
-    "planning_ms_mean": ("planning_ms_mean", "planning_time_per_iteration_ms_mean"),
-    "speed": ("flight_speed", "flight_speed_m_per_s"),
-    "wall": ("time", "wall_time_s"),
-    "exploration": ("exploration_time", "exploration_time_s"),
+    "planning_ms_mean": ("planning_time_mean_ms", "planning_ms_mean"),
+    "speed": ("flight_speed_mps", "flight_speed"),
+    "wall": ("wall_time_s", "time"),
+    "exploration": ("exploration_time_s", "exploration_time"),
 }
 
 
