@@ -2,6 +2,7 @@
    per run, OMPL logs + results.db + Table I + figures. See benchmarks/README.md. */
 #include "harness/Assemble.h"
 #include "harness/Cli.h"
+#include "harness/ReplayWriter.h"
 #include "harness/RunOne.h"
 #include "harness/Runner.h"
 #include "harness/Study.h"
@@ -29,7 +30,7 @@ namespace
         "usage: ompl_scope_benchmark --problems FILE... --planners a,b[=base],... --runs N --out DIR\n"
         "         [--seed S] [--jobs J] [--shard i/N] [--time-limit S] [--maps DIR]\n"
         "         [--param label.key=value ...] [--wall-clock] [--resume] [--no-oracle]\n"
-        "         [--oracle-cache DIR] [--no-figures] [--run-timeout S]\n"
+        "         [--oracle-cache DIR] [--no-figures] [--no-replay] [--run-timeout S]\n"
         "       ompl_scope_benchmark --merge DIR... --out DIR [--no-figures]\n";
 
     double number(const std::string &flag, const std::string &v)
@@ -64,6 +65,11 @@ namespace
         const int rr = buildReports(out, figures, output);
         if (!output.empty())
             std::fprintf(stderr, "%s", output.c_str());
+        std::vector<StudyRun> runs;
+        for (const auto &r : records)
+            runs.push_back({r.problem, r.label, r.run, fs::relative(r.dir, out).string(),
+                            fs::exists(fs::path(r.dir) / "replay.html")});
+        writeStudyPage(out, runs);
         std::ifstream t(fs::path(out) / "table.md");
         std::cout << t.rdbuf();
         return rr == 0 ? 0 : 1;
@@ -236,6 +242,8 @@ int main(int argc, char **argv)
                 o.oracleCache = v();
             else if (f == "--no-figures")
                 o.figures = false;
+            else if (f == "--no-replay")
+                o.replay = false;
             else if (f == "--run-timeout")
                 o.runTimeout = number(f, v());
             else if (f == "--merge")

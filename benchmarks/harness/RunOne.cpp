@@ -2,6 +2,7 @@
 
 #include "harness/Assemble.h"
 #include "harness/OmplLog.h"
+#include "harness/ReplayWriter.h"
 #include "harness/RunOutputs.h"
 #include "ompl_scope/sim/ExplorationSetup.h"
 #include "ompl_scope/util/AtomicFile.h"
@@ -166,6 +167,13 @@ namespace ompl_scope
                     analyseObservability(*setup.simulator().scene().truth, tb, setup.problem().start, oo);
                 b.addExperimentParameter("observable_volume_m3", "REAL", num(obs.observable_m3));
             }
+            ReplayRecorder recorder(setup.simulator(), *planner->as<ExplorationPlanner>());
+            ReplayAssets assets;
+            if (job.replay)
+            {
+                assets = ReplayAssets::load();
+                recorder.attach(setup.simulator());
+            }
             std::filesystem::create_directories(job.dir);
             b.setPostRunEvent(
                 [&](const ompl::base::PlannerPtr &p, ompl::tools::Benchmark::RunProperties &run)
@@ -175,6 +183,11 @@ namespace ompl_scope
                         return;
                     addProperties(run, job, ep->lastResult());
                     RunInfo info{setup.problem().name, job.planner.label, job.seed, job.deterministic};
+                    if (job.replay)
+                        reportReplay(
+                            "benchmark",
+                            writeReplay(job.dir, assets, info, ep->lastResult(), setup.simulator(), *ep, recorder),
+                            ep->lastResult());
                     writeRunOutputs(job.dir, info, ep->lastResult(), setup.simulator(), *ep);
                     writeExtras(job.dir, ep->lastResult(), setup.simulator());
                 });
@@ -215,6 +228,8 @@ namespace ompl_scope
                                           "--threads",      std::to_string(job.threads)};
             if (job.deterministic)
                 a.push_back("--deterministic");
+            if (!job.replay)
+                a.push_back("--no-replay");
             for (const auto &p : job.planner.params)
             {
                 a.push_back("--param");
@@ -258,6 +273,8 @@ namespace ompl_scope
                     runTimeout = v().empty() ? 0.0 : std::stod(args[i]);
                 else if (f == "--deterministic")
                     j.deterministic = true;
+                else if (f == "--no-replay")
+                    j.replay = false;
                 else if (f == "--threads")
                     j.threads = (unsigned)std::stoul(v());
                 else if (f == "--param")

@@ -33,6 +33,7 @@ namespace ompl_scope
                         j.seed = o.seed + (std::uint32_t)r;
                         j.timeLimit = o.timeLimit;
                         j.deterministic = !o.wallClock;
+                        j.replay = o.replay;
                         j.dir = runDir(o.out, name, p.label, r);
                         jobs.push_back(std::move(j));
                     }
@@ -59,6 +60,7 @@ namespace ompl_scope
             j.seed = 1;
             j.timeLimit = 0;  // T_oracle is the full exploration, whatever the study's limit
             j.deterministic = true;
+            j.replay = o.replay;
             j.dir = runDir(o.out, j.problem, "oracle", 0);
             return j;
         }

@@ -52,6 +52,8 @@ namespace ompl_scope
             std::string oracleCache;
             /** \brief Write figures at the end. */
             bool figures{true};
+            /** \brief Write each run's replay.html. */
+            bool replay{true};
             /** \brief Wall-clock guard per run (s): Benchmark's maxTime. <= 0: derived from limit. */
             double runTimeout{0};
         };
@@ -77,6 +79,8 @@ namespace ompl_scope
             std::string dir;
             /** \brief Perception threads of the run (SimOptions::threads; no effect on results). */
             unsigned threads{1};
+            /** \brief Write the run's replay.html. */
+            bool replay{true};
         };
 
         /** \brief Name the study's problem file gets (its `name:`, else the stem). */

@@ -215,6 +215,8 @@ namespace ompl_scope
         res.coverage.emplace_back(st.t, cov);
         res.progress.push_back(ProgressSample{st.t, cov, res.path_length_m, st.planningS, frontier_->frontierCells()});
         res.trajectory.push_back(FlownSample{st.t, s.p, s.yaw, s.v});
+        if (options_.frame_observer)
+            options_.frame_observer(st.t, res.iterations, upd);
         planner.reportProgress(cov, st.t);
         if (options_.progress && std::floor(st.t) != std::floor(st.t + st.frameDt))
             options_.progress(st.t, cov);

@@ -58,6 +58,10 @@ namespace ompl_scope
         FrontierConfig frontier;
         /** \brief Called about once per simulated second with (time, coverage m^3); may be empty. */
         std::function<void(double, double)> progress;
+        /** \brief Called once per simulated frame, after the frame's depth image is integrated,
+            with (time, planning iterations so far, the frame's map update); may be empty. For
+            read-only observers (the replay recorder): it must not change the run. */
+        std::function<void(double, int, const MapUpdate &)> frame_observer;
     };
 
     /** \brief Owns the simulated world and the perception core, and runs planners in it. The map,
