@@ -125,6 +125,24 @@
     return mesh;
   }
 
+  // The truth as faint points of a voxel's size: a single vertex per cell keeps it cheap to draw.
+  function truthPoints(cells) {
+    const p = new Float32Array(3 * cells.length);
+    for (let i = 0; i < cells.length; ++i) centre(cells[i], p, 3 * i);
+    const g = new THREE.BufferGeometry();
+    g.setAttribute('position', new THREE.BufferAttribute(p, 3));
+    const m = new THREE.ShaderMaterial({
+      vertexShader: 'uniform float scale; varying float vZ; void main() { vZ = position.z; vec4 mv = modelViewMatrix * vec4(position, 1.0);' +
+                    ' gl_PointSize = max(1.0, scale / -mv.z); gl_Position = projectionMatrix * mv; }',
+      fragmentShader: 'uniform float clipZ; uniform float opacity; uniform vec3 tint; varying float vZ;' +
+                      ' void main() { if (vZ > clipZ) discard; gl_FragColor = vec4(tint, opacity); }',
+      transparent: true, depthWrite: false,
+      uniforms: { scale: { value: 1 }, clipZ: { value: 1e9 }, opacity: { value: 0.16 }, tint: { value: new THREE.Color(0xb8c0d0) } } });
+    const pts = new THREE.Points(g, m);
+    pts.frustumCulled = false;
+    return pts;
+  }
+
   // ---- page ----------------------------------------------------------------------------------
   function text(el, s) { el.textContent = String(s); }
   function infoRows() {
@@ -133,12 +151,12 @@
       ['ended by', r.terminated_by + (r.completed ? ' (completed)' : '')], ['time', r.exploration_time_s.toFixed(1) + ' s'],
       ['path', r.path_length_m.toFixed(1) + ' m'], ['coverage', r.coverage_m3.toFixed(1) + ' of ' + r.task_box_volume_m3.toFixed(0) + ' m\u00b3'],
       ['iterations', r.iterations], ['collisions', r.collisions]];
-    for (const k of Object.keys(meta.params).sort()) rows.push([k, meta.params[k]]);
-    const tb = $('info');
-    for (const [k, v] of rows) {
-      const tr = document.createElement('tr'), a = document.createElement('td'), b = document.createElement('td');
-      text(a, k); text(b, v); tr.appendChild(a); tr.appendChild(b); tb.appendChild(tr);
-    }
+    const params = Object.keys(meta.params).sort().map((k) => [k, meta.params[k]]);
+    for (const [tb, list] of [[$('info'), rows], [$('params'), params]])
+      for (const [k, v] of list) {
+        const tr = document.createElement('tr'), a = document.createElement('td'), b = document.createElement('td');
+        text(a, k); text(b, v); tr.appendChild(a); tr.appendChild(b); tb.appendChild(tr);
+      }
     text($('title'), meta.problem + ' \u00b7 ' + meta.planner);
   }
 
@@ -170,9 +188,7 @@
     scene.add(boxLines);
 
     // Truth (faint) and the known occupied cells (instanced cubes, shown by frame).
-    const truthSpans = new Float32Array(2 * d.truth.length);
-    for (let i = 0; i < d.truth.length; ++i) { truthSpans[2 * i] = -1; truthSpans[2 * i + 1] = 1e9; }
-    const truth = voxelMesh(d.truth, truthSpans, { opacity: 0.09, tint: 0xb0b8c8 });
+    const truth = truthPoints(d.truth);
     truth.renderOrder = 2;
     scene.add(truth);
     let total = 0;
@@ -254,7 +270,15 @@
       const ng = new THREE.BufferGeometry();
       ng.setAttribute('position', new THREE.BufferAttribute(p, 3));
       ng.setAttribute('color', new THREE.BufferAttribute(col, 3));
-      graph.add(new THREE.Points(ng, new THREE.PointsMaterial({ size: 0.22, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
+      graph.add(new THREE.Points(ng, new THREE.PointsMaterial({ size: 0.2, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
+      // Activated nodes again, larger: the regions are what SCOPE chose its target among.
+      const ai = [];
+      for (let i = 0; i < m; ++i) if (g.tags[i]) ai.push(i);
+      const ag = new THREE.BufferGeometry();
+      ag.setAttribute('position', new THREE.BufferAttribute(p, 3));
+      ag.setAttribute('color', new THREE.BufferAttribute(col, 3));
+      ag.setIndex(ai);
+      graph.add(new THREE.Points(ag, new THREE.PointsMaterial({ size: 0.55, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
       const eg = new THREE.BufferGeometry();
       eg.setAttribute('position', new THREE.BufferAttribute(p, 3));
       eg.setIndex(new THREE.BufferAttribute(g.edges, 1));
@@ -370,6 +394,7 @@
       renderer.setSize(w, h);
       camera.aspect = w / Math.max(1, h);
       camera.updateProjectionMatrix();
+      truth.material.uniforms.scale.value = res * h * renderer.getPixelRatio() / (2 * Math.tan(camera.fov * Math.PI / 360));
     }
     window.addEventListener('resize', resize);
     resize();
@@ -397,8 +422,12 @@
 
   async function main() {
     infoRows();
+    const t1 = performance.now();
     const d = decode(await inflate(b64($('replay-data').textContent)));
+    const t2 = performance.now();
     build(d);
+    api.decodeMs = t2 - t1;
+    api.buildMs = performance.now() - t2;
     api.frames = d.t.length;
     api.truthVoxels = d.truth.length;
     api.graphs = d.graphs.length;
