@@ -90,7 +90,7 @@ namespace ompl_scope
               << "<title>" << htmlEscape(title) << "</title>\n<style>body{font:14px sans-serif;margin:1.5em;"
               << "color:#222}table{border-collapse:collapse;margin:1em 0}td,th{border:1px solid #bbb;padding:"
               << "2px 8px;text-align:right}th{background:#eee}td:first-child,th:first-child{text-align:left}"
-              << "img{max-width:48%;margin:4px;border:1px solid #ddd}</style></head><body>\n"
+              << "img{max-width:48%;margin:4px;border:1px solid #ddd;vertical-align:top}</style></head><body>\n"
               << "<h1>" << htmlEscape(title) << "</h1>\n<h2>Table</h2>\n"
               << markdownTables(tableMarkdown) << "<h2>Figures</h2>\n";
             if (figures.empty())
@@ -128,7 +128,8 @@ namespace ompl_scope
                     if (e.path().extension() == ".png" || e.path().extension() == ".svg")
                         figures.push_back("figures/" + e.path().filename().string());
             std::sort(figures.begin(), figures.end());
-            const std::string page = studyPageHtml("Study " + fs::path(out).filename().string(), table, figures, runs);
+            const std::string page =
+                studyPageHtml("ompl_scope study: " + fs::path(out).filename().string(), table, figures, runs);
             writeFileAtomically((fs::path(out) / "index.html").string(), [&](std::ostream &os) { os << page; });
         }
     }  // namespace harness
