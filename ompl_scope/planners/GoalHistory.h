@@ -1,5 +1,5 @@
 /* ompl_scope: the "circling one spot" test on a planner's recent goals, shared by the simulator's
-   livelock guard and SCOPE's commitment on dithering. */
+   livelock guard. */
 #pragma once
 
 #include <Eigen/Core>

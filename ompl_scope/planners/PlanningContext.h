@@ -10,7 +10,9 @@
 #include "ompl_scope/world/Problem.h"
 
 #include <chrono>
+#include <limits>
 #include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -124,6 +126,11 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> path;
         /** \brief Planner-side label (cluster, node or region id) for logs; -1 when none. */
         int target{-1};
+        /** \brief The planner's next target after goal, when it has one (e.g. the next viewpoint
+            of a tour): the trajectory stage passes the goal at speed towards it. */
+        std::optional<Eigen::Vector3d> next;
+        /** \brief Yaw at next (NaN: none). */
+        double next_yaw{std::numeric_limits<double>::quiet_NaN()};
         /** \brief Goal when PlanResult::Goal. */
         static PlanResult makeGoal(const Eigen::Vector3d &g, double yaw, int target = -1)
         {

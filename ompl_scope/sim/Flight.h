@@ -86,8 +86,23 @@ namespace ompl_scope
         {
             return hasNext && ts >= nextStart ? next.sample(ts - nextStart) : cur.sample(ts - curStart);
         }
-        /** \brief Time left from ts to the end of the last scheduled trajectory (s). */
+        /** \brief Time left from ts until the last scheduled trajectory passes its goal (s): its
+            end, unless it passes the goal at speed and flies on to rest (Trajectory::goalTime()). */
         double remaining(double ts) const
+        {
+            return hasNext ? next.goalTime() + nextStart - ts : cur.goalTime() + curStart - ts;
+        }
+        /** \brief remaining(ts) as a planner sees it: a trajectory that passes its goal at speed flies on
+            along its tail while the planner plans, so its replan-before-end time (s) counts from the
+            goal passage (at most to the end of the tail). */
+        double remainingFor(double ts, double replanBeforeEnd) const
+        {
+            const Trajectory &last = hasNext ? next : cur;
+            const double r = remaining(ts);
+            return last.goalTime() < last.duration() ? std::min(r + replanBeforeEnd, untilEnd(ts)) : r;
+        }
+        /** \brief Time left from ts to the end of the last scheduled trajectory (s). */
+        double untilEnd(double ts) const
         {
             return hasNext ? next.duration() + nextStart - ts : cur.duration() + curStart - ts;
         }
@@ -97,7 +112,7 @@ namespace ompl_scope
         bool blockedAfter(double ts, double escape, Valid &&valid) const
         {
             const Eigen::Vector3d p0 = peek(ts).p;
-            const double end = ts + remaining(ts);
+            const double end = ts + untilEnd(ts);
             for (double u = ts; u <= end + 1e-9; u += 0.05)
             {
                 const Eigen::Vector3d p = peek(u).p;

@@ -197,16 +197,18 @@ namespace ompl_scope
         // Free cells can turn occupied (a wall first seen edge-on): the rest of the flight must
         // stay valid on the new map, or the planner is asked at once and the path to its goal
         // re-planned (a "keep" answer cannot keep a blocked path).
-        if (st.haveGoal && !st.blocked && !upd.changed.empty() && st.flight.remaining(st.t) > 0.0 &&
+        if (st.haveGoal && !st.blocked && !upd.changed.empty() && st.flight.untilEnd(st.t) > 0.0 &&
             st.flight.blockedAfter(st.t, st.stage.escapeDistance(),
                                    [this](const Eigen::Vector3d &p) { return checker_->isFreeInGrid(p); }))
         {
             st.blocked = true;
             ++res.blocked_paths;
         }
-        if (st.haveGoal && !st.goalVisited && st.flight.remaining(st.t) <= 0.0 && (s.p - st.goal).norm() < 0.3)
+        if (st.haveGoal && !st.goalVisited && st.flight.remaining(st.t) <= 0.0 &&
+            (s.p - st.goal).norm() < 0.3 + s.v.norm() * st.frameDt)
         {
-            // Arrived and sensed from the goal: what it could not clear, it never will.
+            // Arrived (or passed at speed, within a frame's flight) and sensed from the goal: what
+            // it could not clear, it never will.
             frontier_->markVisited(st.goal, s.yaw);
             st.goalVisited = true;
         }
@@ -261,7 +263,7 @@ namespace ompl_scope
                             st.pending,
                             start,
                             st.timer,
-                            std::max(0.0, st.flight.remaining(t + a.lead)),
+                            std::max(0.0, st.flight.remainingFor(t + a.lead, planner.getReplanBeforeEnd())),
                             scene_->truth.get()};
         a.pr = planner.plan(ctx);
         a.wasBlocked = st.blocked;
@@ -401,8 +403,10 @@ namespace ompl_scope
 
     bool Simulator::planStep(RunState &st, ExplorationPlanner &planner)
     {
-        const bool trigger = !st.haveGoal || st.blocked || st.flight.remaining(st.t) < planner.getReplanBeforeEnd() ||
-                             st.t - st.lastPlan >= planner.getReplanPeriod();
+        const bool trigger =
+            !st.haveGoal || st.blocked ||
+            st.flight.remainingFor(st.t, planner.getReplanBeforeEnd()) < planner.getReplanBeforeEnd() ||
+            st.t - st.lastPlan >= planner.getReplanPeriod();
         if (st.t < st.busyUntil || !trigger)
             return true;
         Answer a = ask(st, planner);

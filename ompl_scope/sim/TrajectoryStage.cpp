@@ -3,9 +3,10 @@
 namespace ompl_scope
 {
     TrajectoryStage::TrajectoryStage(const MapValidityChecker &checker, ompl::base::SpaceInformationPtr si,
-                                     const VehicleLimits &limits)
+                                     const VehicleLimits &limits, bool passThrough)
       : checker_(checker)
       , limits_(limits)
+      , passThrough_(passThrough)
       , point_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); })
       , segment_([&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
                  { return checker.segmentFreeInGrid(a, b); })
@@ -31,6 +32,9 @@ namespace ompl_scope
         req.goal_p = goal.goal;
         req.goal_yaw = goal.yaw;
         req.limits = limits_;
+        req.pass_through = passThrough_;
+        req.next = goal.next;
+        req.next_yaw = goal.next_yaw;
         Waypoints hint;
         if (!goal.path.empty())
         {
@@ -57,7 +61,8 @@ namespace ompl_scope
         TrajectoryResult r = planner_.plan(req);
         if (r.status != PlanStatus::ok)
             return std::nullopt;
-        return StageResult{std::move(r.waypoints), std::move(r.trajectory), fromHint};
+        return StageResult{std::move(r.waypoints), std::move(r.trajectory), fromHint, std::move(r.tail), goal.next,
+                           goal.next_yaw};
     }
 
     std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built,
@@ -72,6 +77,9 @@ namespace ompl_scope
         req.goal_p = built.waypoints.back();
         req.goal_yaw = goalYaw;
         req.limits = limits_;
+        req.pass_through = passThrough_;
+        req.next = built.next;
+        req.next_yaw = built.next_yaw;
         Waypoints hint = built.waypoints;
         hint.front() = s.p;
         req.hint = hint;

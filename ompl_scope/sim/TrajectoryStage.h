@@ -18,19 +18,28 @@ namespace ompl_scope
         Trajectory trajectory;
         /** \brief 1: the planner's path hint was used; 0: none was given; -1: it was blocked (both: A* here). */
         int fromHint{0};
+        /** \brief Waypoints flown past the goal to rest (empty: the trajectory stops at the goal). */
+        Waypoints tail;
+        /** \brief The planner's next target and its yaw, as asked (kept for retime()). */
+        std::optional<Eigen::Vector3d> next;
+        /** \brief Yaw at next (NaN: none). */
+        double next_yaw{std::numeric_limits<double>::quiet_NaN()};
     };
 
     /** \brief Start state -> goal pose through the trajectory stage's TrajectoryPlanner (hint
         validation, OMPL PathSimplifier shortcut on the FCL checker, time parameterisation from
         the current velocity). When the planner gives no (valid) path hint, the A* runs here on a
         lattice anchored at the start cell's centre, so that every node test is the map's O(1)
-        clearance lookup, and its path becomes the hint. */
+        clearance lookup, and its path becomes the hint. With pass-through (the default) the
+        trajectory passes the goal at speed and flies on along a tail (towards the planner's next
+        target, else straight on) to rest in known free space, so that a planner's next goal is
+        joined at speed; every planner gets the same stage. */
     class TrajectoryStage
     {
     public:
         /** \brief Stage on checker (and the SpaceInformation it is installed on). */
         TrajectoryStage(const MapValidityChecker &checker, ompl::base::SpaceInformationPtr si,
-                        const VehicleLimits &limits);
+                        const VehicleLimits &limits, bool passThrough = true);
         /** \brief Trajectory from start to the result's goal, or nullopt when unreachable. */
         std::optional<StageResult> build(const VehicleState &start, const PlanResult &goal);
         /** \brief Re-times built from state s (the vehicle's real state at the switch). */
@@ -42,6 +51,7 @@ namespace ompl_scope
     private:
         const MapValidityChecker &checker_;
         VehicleLimits limits_;
+        bool passThrough_;
         PointValidFn point_;
         SegmentValidFn segment_;
         PathSearch search_;

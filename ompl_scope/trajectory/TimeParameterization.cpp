@@ -16,6 +16,13 @@ namespace ompl_scope
         BlendedPath path;
         std::vector<TrajectorySample> samples;  // position part at t = j * dt
         int stops{0};
+        const PassThrough *pass{nullptr};
+
+        // The goal a pass-through keeps close to (its blend is capped, its vertex stays put).
+        bool pinned(const Waypoints &q, std::size_t i) const
+        {
+            return pass != nullptr && i + 1 < q.size() && (q[i] - pass->goal).norm() < 1e-9;
+        }
 
         double turn(const Waypoints &q, std::size_t i) const
         {
@@ -48,8 +55,11 @@ namespace ompl_scope
                 return 0.0;
             // A segment touching a path end is free on that side: it may be used entirely.
             const double fin = i == 1 ? 1.0 : 0.5, fout = i + 2 == q.size() ? 1.0 : 0.5;
-            return std::min({fin * (q[i] - q[i - 1]).norm(), fout * (q[i + 1] - q[i]).norm(), pp.max_blend_length,
-                             R * std::tan(0.5 * th)});
+            double l = std::min({fin * (q[i] - q[i - 1]).norm(), fout * (q[i + 1] - q[i]).norm(), pp.max_blend_length,
+                                 R * std::tan(0.5 * th)});
+            if (pinned(q, i))  // the arc's middle, l tan(th/2)-scaled, stays within the tolerance
+                l = std::min(l, pass->tolerance * std::tan(0.5 * th) / (1.0 / std::cos(0.5 * th) - 1.0));
+            return l;
         }
 
         bool blendValid(const Waypoints &q, std::size_t i, double l) const
@@ -91,7 +101,7 @@ namespace ompl_scope
                 const double dmid = l0 / std::tan(half) * (1.0 / std::cos(half) - 1.0);  // vertex -> arc middle
                 for (double f : {1.0, 0.5, 0.25})
                 {
-                    if (moving && i == 1)
+                    if ((moving && i == 1) || pinned(q, i))
                         break;
                     Waypoints q2 = q;
                     q2[i] += f * dmid * out;
@@ -159,8 +169,61 @@ namespace ompl_scope
         }
     };
 
+    void TimeParameterization::stopYaw(std::vector<TrajectorySample> &out, double yaw0, double yawGoal) const
+    {
+        // One constant rate that finishes with the motion, or at yaw_rate_max when slower.
+        const double dt = params_.dt, dyaw = wrapAngle(yawGoal - yaw0);
+        const double tYaw = std::abs(dyaw) / (0.99 * limits_.yaw_rate_max);
+        const double T = std::max(stats_.position_duration, tYaw);
+        const std::size_t N = (std::size_t)std::ceil(T / dt - 1e-9);
+        const double rate = T > 0 ? dyaw / T : 0.0;
+        out.reserve(N + 1);
+        while (out.size() < N + 1)
+        {
+            TrajectorySample s = out.back();
+            s.t = out.size() * dt, s.v.setZero(), s.a.setZero();
+            out.push_back(s);
+        }
+        for (TrajectorySample &s : out)
+        {
+            const bool turning = s.t < T - 1e-12;
+            s.yaw = turning ? wrapAngle(yaw0 + rate * s.t) : wrapAngle(yawGoal);
+            s.yaw_rate = turning ? rate : 0.0;
+        }
+    }
+
+    bool TimeParameterization::passYaw(std::vector<TrajectorySample> &out, const PassThrough &pass, double yaw0,
+                                       double yawGoal)
+    {
+        // The goal is passed at the sample nearest to it; the view from there needs the goal yaw.
+        std::size_t g = 0;
+        for (std::size_t j = 1; j < out.size(); ++j)
+            if ((out[j].p - pass.goal).squaredNorm() < (out[g].p - pass.goal).squaredNorm())
+                g = j;
+        const double tg = out[g].t, rateMax = 0.99 * limits_.yaw_rate_max;
+        const double dyaw = wrapAngle(yawGoal - yaw0);
+        stats_.goal_time = tg;
+        stats_.yaw_late = std::abs(dyaw) > rateMax * tg + 1e-9;
+        if (stats_.yaw_late)
+            return false;
+        const double rate = tg > 0 ? dyaw / tg : 0.0;
+        // After the goal: towards the next target's yaw as far as the rest of the flight allows.
+        const double rest = out.back().t - tg;
+        const double dnext = std::isnan(pass.next_yaw) ? 0.0 : wrapAngle(pass.next_yaw - yawGoal);
+        const double rate2 = rest > 0 ? std::clamp(dnext / rest, -rateMax, rateMax) : 0.0;
+        for (TrajectorySample &s : out)
+        {
+            const bool before = s.t < tg - 1e-12;
+            s.yaw = before ? wrapAngle(yaw0 + rate * s.t) : wrapAngle(yawGoal + rate2 * (s.t - tg));
+            s.yaw_rate = before ? rate : rate2;
+        }
+        out.back().yaw_rate = 0.0;
+        return true;
+    }
+
     std::optional<Trajectory> TimeParameterization::compute(const Waypoints &waypoints, const Eigen::Vector3d &v0,
-                                                            double yaw0, double yawGoal)
+                                                            double yaw0, double yawGoal,
+                                                            const std::optional<PassThrough> &pass)
     {
         using Clock = std::chrono::steady_clock;
         const auto t0 = Clock::now();
@@ -172,7 +235,8 @@ namespace ompl_scope
                  limits_.a_max * params_.acc_margin * params_.normal_fraction, params_.ds},
                 {},
                 {},
-                0};
+                0,
+                pass ? &*pass : nullptr};
         Waypoints q{waypoints.front()};
         for (const Eigen::Vector3d &w : waypoints)
             if ((w - q.back()).norm() > 1e-6)
@@ -243,28 +307,19 @@ namespace ompl_scope
         stats_.corner_stops = im.stops;
         stats_.position_duration = im.path.duration();
 
-        // Yaw: one constant rate that finishes with the motion, or at yaw_rate_max when slower.
-        const double dt = params_.dt, dyaw = wrapAngle(yawGoal - yaw0);
-        const double tYaw = std::abs(dyaw) / (0.99 * limits_.yaw_rate_max);
-        const double T = std::max(stats_.position_duration, tYaw);
-        const std::size_t N = (std::size_t)std::ceil(T / dt - 1e-9);
-        const double rate = T > 0 ? dyaw / T : 0.0;
-        Trajectory traj(dt);
+        Trajectory traj(params_.dt);
         auto &out = traj.samples();
         out = std::move(im.samples);
-        out.reserve(N + 1);
-        while (out.size() < N + 1)
+        stats_.goal_time = stats_.position_duration;
+        if (pass && !passYaw(out, *pass, yaw0, yawGoal))
         {
-            TrajectorySample s = out.back();
-            s.t = out.size() * dt, s.v.setZero(), s.a.setZero();
-            out.push_back(s);
+            stats_.ms = std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+            return std::nullopt;
         }
-        for (TrajectorySample &s : out)
-        {
-            const bool turning = s.t < T - 1e-12;
-            s.yaw = turning ? wrapAngle(yaw0 + rate * s.t) : wrapAngle(yawGoal);
-            s.yaw_rate = turning ? rate : 0.0;
-        }
+        if (pass)
+            traj.setGoalTime(stats_.goal_time);
+        else
+            stopYaw(out, yaw0, yawGoal);
         out.front().p = q.front();
         out.front().v = v0;  // exact (the profile starts at |v0| along v0's direction)
         out.back().p = q.back();

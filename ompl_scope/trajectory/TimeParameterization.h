@@ -5,6 +5,7 @@
 #include "ompl_scope/trajectory/Trajectory.h"
 #include "ompl_scope/world/Problem.h"
 
+#include <limits>
 #include <optional>
 
 namespace ompl_scope
@@ -36,6 +37,18 @@ namespace ompl_scope
         double check_step{0.05};
     };
 
+    /** \brief A goal inside the waypoints that the trajectory passes at speed instead of stopping:
+        the path goes on past it (a tail) to rest at its last waypoint. */
+    struct PassThrough
+    {
+        /** \brief The goal, one of the waypoints (not the last). */
+        Eigen::Vector3d goal{Eigen::Vector3d::Zero()};
+        /** \brief The corner blend at the goal keeps the path within this distance of it (m). */
+        double tolerance{0.1};
+        /** \brief Yaw to turn to after the goal (the next target's); NaN holds the goal yaw. */
+        double next_yaw{std::numeric_limits<double>::quiet_NaN()};
+    };
+
     /** \brief What the last compute() did. */
     struct TimeParamStats
     {
@@ -56,6 +69,11 @@ namespace ompl_scope
         int corner_stops{0};
         /** \brief Duration of the position part (s); the yaw may extend the trajectory. */
         double position_duration{0.0};
+        /** \brief Time the goal is passed (s): position_duration unless passing through. */
+        double goal_time{0.0};
+        /** \brief Passing through: the goal yaw cannot be reached by goal_time at yaw_rate_max
+            (compute() returns nullopt then; the caller stops at the goal instead). */
+        bool yaw_late{false};
         /** \brief Wall time (ms). */
         double ms{0.0};
     };
@@ -70,7 +88,10 @@ namespace ompl_scope
         lead-in when needed), else by braking along v0 to a stop. Yaw turns from the current yaw
         to the goal yaw at the constant rate that ends with the motion (the arrival); when the
         turn needs longer at yaw_rate_max, the trajectory waits at the goal until it is done.
-        The trajectory starts at (w0, v0) and ends at rest at wn with the goal yaw. */
+        The trajectory starts at (w0, v0) and ends at rest at wn with the goal yaw.
+        With a PassThrough, the goal is a waypoint before wn: its corner blend stays within the
+        tolerance of it, the yaw reaches the goal yaw when the goal is passed (goalTime() of the
+        trajectory) and then turns towards next_yaw, and the trajectory ends at rest at wn. */
     class TimeParameterization
     {
     public:
@@ -84,7 +105,7 @@ namespace ompl_scope
             waypoint segments must already be valid. nullopt when no start manoeuvre is valid
             (even braking along v0 leaves the corridor). */
         std::optional<Trajectory> compute(const Waypoints &waypoints, const Eigen::Vector3d &v0, double yaw0,
-                                          double yawGoal);
+                                          double yawGoal, const std::optional<PassThrough> &pass = std::nullopt);
         /** \brief What the last compute() did. */
         const TimeParamStats &stats() const { return stats_; }
         /** \brief Parameters. */
@@ -92,6 +113,10 @@ namespace ompl_scope
 
     private:
         struct Impl;
+        // Yaw of a trajectory that stops at its goal: one rate, hovering when the turn is slower.
+        void stopYaw(std::vector<TrajectorySample> &out, double yaw0, double yawGoal) const;
+        // Yaw of a pass-through: the goal yaw at the goal, then towards next_yaw; false when late.
+        bool passYaw(std::vector<TrajectorySample> &out, const PassThrough &pass, double yaw0, double yawGoal);
         SegmentValidFn segmentValid_;
         VehicleLimits limits_;
         TimeParamParams params_;

@@ -24,7 +24,9 @@ namespace ompl_scope
     };
 
     /** \brief States sampled at a fixed time step dt; sample i is at t = i * dt. The last sample
-        is at rest at the goal; sample(t) beyond the end returns it. */
+        is at rest; sample(t) beyond the end returns it. A trajectory that passes its goal at
+        speed and flies on to rest further along (TrajectoryPlanner's pass-through) marks the
+        time it passes the goal (goalTime()); otherwise the goal is the end. */
     class Trajectory
     {
     public:
@@ -52,10 +54,15 @@ namespace ompl_scope
         /** \brief Appends a sample (its t must be size() * dt). */
         void push_back(const TrajectorySample &s) { samples_.push_back(s); }
         /** \brief Removes all samples. */
-        void clear() { samples_.clear(); }
+        void clear() { samples_.clear(), goalTime_ = -1.0; }
+        /** \brief Time at which the goal is passed (s): duration() unless setGoalTime() was called. */
+        double goalTime() const { return goalTime_ >= 0.0 ? goalTime_ : duration(); }
+        /** \brief Marks the time the goal is passed (s); < 0 means the end. */
+        void setGoalTime(double t) { goalTime_ = t; }
 
     private:
         double dt_;
+        double goalTime_{-1.0};
         std::vector<TrajectorySample> samples_;
     };
 

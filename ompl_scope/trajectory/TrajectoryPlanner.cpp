@@ -86,7 +86,28 @@ namespace ompl_scope
 
         t0 = Clock::now();
         TimeParameterization tp(segment, req.limits, params_.time);
-        auto traj = tp.compute(res.waypoints, req.start_v, req.start_yaw, req.goal_yaw);
+        std::optional<Trajectory> traj;
+        if (req.pass_through)
+        {
+            const std::size_t n = res.waypoints.size();
+            const Eigen::Vector3d arrive =
+                n >= 2 ? Eigen::Vector3d(res.waypoints[n - 1] - res.waypoints[n - 2]) : req.start_v;
+            res.tail = passTail(req.goal_p, arrive, req.next, point, segment);
+            if (!res.tail.empty())
+            {
+                Waypoints w = res.waypoints;
+                w.insert(w.end(), res.tail.begin(), res.tail.end());
+                PassThrough pass;
+                pass.goal = req.goal_p;
+                pass.tolerance = params_.pass_tolerance;
+                pass.next_yaw = req.next_yaw;
+                traj = tp.compute(w, req.start_v, req.start_yaw, req.goal_yaw, pass);
+                if (!traj)
+                    res.tail.clear();  // stop at the goal instead (e.g. its yaw needs the time)
+            }
+        }
+        if (!traj)
+            traj = tp.compute(res.waypoints, req.start_v, req.start_yaw, req.goal_yaw);
         res.parameterize_ms = msSince(t0);
         res.time_stats = tp.stats();
         if (!traj)
@@ -94,6 +115,25 @@ namespace ompl_scope
         res.trajectory = std::move(*traj);
         res.status = PlanStatus::ok;
         return res;
+    }
+
+    Waypoints TrajectoryPlanner::passTail(const Eigen::Vector3d &goal, const Eigen::Vector3d &arrive,
+                                          const std::optional<Eigen::Vector3d> &next, const PointValidFn &point,
+                                          const SegmentValidFn &segment) const
+    {
+        std::vector<Eigen::Vector3d> dirs;
+        if (next && (*next - goal).norm() >= 0.3)
+            dirs.push_back((*next - goal).normalized());
+        if (arrive.norm() > 1e-6)
+            dirs.push_back(arrive.normalized());
+        for (const Eigen::Vector3d &u : dirs)
+            for (double len : params_.tail_lengths)
+            {
+                const Eigen::Vector3d end = goal + len * u;
+                if (point(end) && segment(goal, end))
+                    return {end};
+            }
+        return {};
     }
 
     double estimateTime(const Waypoints &w, const Eigen::Vector3d &v0, const VehicleLimits &limits)

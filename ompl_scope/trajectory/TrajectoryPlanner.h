@@ -27,6 +27,13 @@ namespace ompl_scope
         std::optional<Waypoints> hint;
         /** \brief Vehicle limits. */
         VehicleLimits limits;
+        /** \brief Pass the goal at speed: the path goes on past it (a tail towards next, else
+            straight on) to rest in known free space, instead of ending at rest at the goal. */
+        bool pass_through{false};
+        /** \brief Where the planner goes after the goal (its next target), if it knows. */
+        std::optional<Eigen::Vector3d> next;
+        /** \brief Yaw at next (NaN: hold the goal yaw after the goal). */
+        double next_yaw{std::numeric_limits<double>::quiet_NaN()};
     };
 
     /** \brief Outcome of TrajectoryPlanner::plan. */
@@ -65,6 +72,8 @@ namespace ompl_scope
         bool start_relaxed{false};
         /** \brief What the time parameterisation did. */
         TimeParamStats time_stats;
+        /** \brief Waypoints flown on past the goal to rest (empty: the trajectory stops at the goal). */
+        Waypoints tail;
     };
 
     /** \brief Parameters of TrajectoryPlanner (defaults of the stages in their own structs). */
@@ -82,6 +91,11 @@ namespace ompl_scope
         double escape_distance{0.3};
         /** \brief Point spacing of the relaxed segment check near an invalid start (m). */
         double escape_check_step{0.05};
+        /** \brief Tail lengths tried past a goal passed at speed, longest first (m): 2 m leaves
+            room to brake from a diagonal at full per-axis speed (2.83 m/s at 2.85 m/s^2 is 1.4 m). */
+        std::vector<double> tail_lengths{2.0, 1.5, 1.0, 0.6};
+        /** \brief The path passes a goal within this distance (m). */
+        double pass_tolerance{0.1};
     };
 
     /** \brief Plans current state -> goal pose: hint validation or lattice A*, shortcut
@@ -106,6 +120,13 @@ namespace ompl_scope
         TrajectoryPlannerParams &params() { return params_; }
         /** \brief params().escape_distance, for const callers. */
         double escapeDistance() const { return params_.escape_distance; }
+
+        /** \brief The tail past goal: one straight leg towards next (when given and at least
+            0.3 m off the goal), else straight on along arrive, of the longest tail_lengths whose
+            end point and segment are valid; empty when none is. */
+        Waypoints passTail(const Eigen::Vector3d &goal, const Eigen::Vector3d &arrive,
+                           const std::optional<Eigen::Vector3d> &next, const PointValidFn &point,
+                           const SegmentValidFn &segment) const;
 
     private:
         PointValidFn pointValid_;

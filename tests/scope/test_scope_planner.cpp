@@ -64,22 +64,6 @@ TEST(ScopeCost, NextLegIsTheCheapestOnwardViewpoint)
               0.0);
 }
 
-TEST(ScopeCost, NextLegAroundAWallIsAtLeastItsGraphLength)
-{
-    const double vmax = 2.0, amax = 3.0;
-    // From B at 2 (arrived along +x): C at 5 lies behind a wall, 9 m around by the graph; A at 0
-    // is 2 m back. Straight lines pick C (1.5 s); with the graph lengths, A (1 s + 4/3 s) wins
-    // over C (4.5 s).
-    const std::vector<Eigen::Vector3d> vp{{0, 0, 0}, {2, 0, 0}, {5, 0, 0}};
-    const Eigen::Vector3d east(1, 0, 0);
-    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax), 1.5, 1e-12);
-    const std::vector<double> around{1.0, 0.0, 9.0};  // shorter than straight to A: the line wins
-    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax, &around), 1.0 + 4.0 / 3.0, 1e-12);
-    // Graph lengths below the straight line change nothing.
-    const std::vector<double> shorter{0.5, 0.0, 1.0};
-    EXPECT_NEAR(scopeNextLegTime(vp, 1, east, vmax, amax, &shorter), 1.5, 1e-12);
-}
-
 TEST(ScopeCost, OpenPathTakesTheCheapestOrderWithItsTurns)
 {
     const double vmax = 2.0, amax = 2.0;  // a reversal costs 2 v / a = 2 s, a right angle v / 2a = 0.5 s
@@ -143,24 +127,6 @@ namespace
         }
     };
 }  // namespace
-
-TEST(ScopeDither, CirclingOneSpotWithoutCoverageIsDithering)
-{
-    using Goals = std::vector<std::pair<Eigen::Vector3d, double>>;
-    // Four goals on a 1 m circle, 1 m^3 gained since the first: the fifth at the centre dithers.
-    const Goals ring{{{1, 0, 0}, 10.0}, {{0, 1, 0}, 10.5}, {{-1, 0, 0}, 10.8}, {{0, -1, 0}, 11.0}};
-    const Eigen::Vector3d centre(0, 0, 0);
-    EXPECT_TRUE(scopeDithering(ring, centre, 11.0, 4, 1.5, 2.0));
-    // Progress breaks it: 2 m^3 since the first goal.
-    EXPECT_FALSE(scopeDithering(ring, centre, 12.0, 4, 1.5, 2.0));
-    // A next goal away from the spot (mean shifts, the far goal is outside 1.5 m) is not dithering.
-    EXPECT_FALSE(scopeDithering(ring, Eigen::Vector3d(4, 0, 0), 11.0, 4, 1.5, 2.0));
-    // Too few goals yet, and 0 turns it off.
-    EXPECT_FALSE(scopeDithering(Goals(ring.begin() + 1, ring.end()), centre, 11.0, 4, 1.5, 2.0));
-    EXPECT_FALSE(scopeDithering(ring, centre, 11.0, 0, 1.5, 2.0));
-    // A wider circle than the radius is not one spot.
-    EXPECT_FALSE(scopeDithering(ring, centre, 11.0, 4, 0.9, 2.0));
-}
 
 TEST(ScopeRsp, TargetOnHandMadeGraph)
 {

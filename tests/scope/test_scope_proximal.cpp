@@ -44,8 +44,7 @@ namespace
         w.commit();
     }
 
-    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0,
-                        bool lastLegSearch = false)
+    PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0)
     {
         ScopePlanner p(w.si);
         // The scenes are laid out around each pillar's most informative viewpoint (the paper's
@@ -53,7 +52,6 @@ namespace
         p.setViewpointTolerance(0.0);
         p.setLookahead(lookahead);
         p.setSequenceLength(sequence);
-        p.setLastLegSearch(lastLegSearch);
         return p.plan(w.context(s));
     }
 }  // namespace
@@ -155,34 +153,6 @@ TEST(ScopeProximal, SequenceTakesTheNearerEndOfTheLineFirst)
     EXPECT_FALSE(w.blacklist.contains(sequence.goal));
 }
 
-TEST(ScopeProximal, LastLegSearchRoutesAroundWhatTheCandidateNodeDoesNotSeePast)
-{
-    // The corridor of the first test: at some velocity the straight last leg of the chosen route
-    // (candidate node -> viewpoint) crosses a pillar. With last_leg_search the route goes around:
-    // every leg of it, up to the viewpoint, is free on the known map.
-    World w(kCorridor, true);
-    twoPillars(w);
-    const VehicleLimits &lim = w.problem.vehicle;
-    int blockedBefore = 0;
-    for (double vx : {0.0, lim.v_max, -lim.v_max})
-    {
-        const PlanResult straight = planOnce(w, at(13.5, vx), 0.0);
-        ASSERT_EQ(straight.status, PlanResult::Status::Goal);
-        // An empty route: the vehicle sees the viewpoint.
-        const Eigen::Vector3d from = straight.path.empty() ? at(13.5, vx).position : straight.path.back();
-        blockedBefore += !w.checker->segmentFreeInGrid(from, straight.goal);
-        const PlanResult r = planOnce(w, at(13.5, vx), 0.0, 0, true);
-        ASSERT_EQ(r.status, PlanResult::Status::Goal);
-        std::vector<Eigen::Vector3d> legs = r.path;
-        if (legs.empty())
-            legs.push_back(at(13.5, vx).position);
-        legs.push_back(r.goal);
-        for (std::size_t i = 1; i < legs.size(); ++i)
-            EXPECT_TRUE(w.checker->segmentFreeInGrid(legs[i - 1], legs[i])) << "vx " << vx << " leg " << i;
-    }
-    EXPECT_GE(blockedBefore, 1) << "no blocked last leg: the test shows nothing";
-}
-
 TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)
 {
     // The same map and vehicle at rest, the viewpoint chosen behind blacklisted: the planner
@@ -227,52 +197,6 @@ TEST(ScopeProximal, SecondaryTargetsTurnTheViewpointsYaw)
         turned += std::abs(std::remainder(a.yaw - b.yaw, 2.0 * M_PI)) > 1e-3;
     }
     EXPECT_GE(turned, 1) << "no pose where the secondary targets turn the yaw: the test shows nothing";
-}
-
-TEST(ScopeProximal, YawTimeChargesTheTurnToTheViewpointsYaw)
-{
-    // Two pillars, the second near the corridor's end (its best viewpoint on its near side, facing
-    // +x; the first's faces -x), the vehicle at rest between them, facing +x or -x. With
-    // yaw_time, C_pos is at least the time to turn to the viewpoint's yaw: of the goals chosen
-    // at the two headings, the one chosen at a heading must cost no more at that heading than the
-    // other; and somewhere the heading must change the choice (without yaw_time it never does).
-    World w(kCorridor, true);
-    threePillars(w);
-    w.problem.vehicle.yaw_rate_max = 0.5;  // a slow turn, so that it outweighs a few metres
-    const VehicleLimits &lim = w.problem.vehicle;
-    auto planAt = [&](double x, double yaw, bool yawTime)
-    {
-        ScopePlanner p(w.si);
-        p.setLookahead(0.0);
-        p.setSecondaryYaw(false);  // the emitted yaw is the viewpoint's, the one costed
-        p.setYawTime(yawTime);
-        p.setUsePir(false);  // every candidate in the choice, not only an isolated pocket's
-        VehicleState s = at(x, 0.0);
-        s.yaw = yaw;
-        return p.plan(w.context(s));
-    };
-    auto cost = [&](const PlanResult &r, double x, double yaw)
-    {
-        std::vector<Eigen::Vector3d> route{at(x, 0.0).position};
-        route.insert(route.end(), r.path.begin(), r.path.end());
-        route.push_back(r.goal);
-        const double c = scopePositionCost(route, Eigen::Vector3d::Zero(), lim.v_max, lim.a_max, lim.v_max);
-        return std::max(c, std::abs(std::remainder(r.yaw - yaw, 2.0 * M_PI)) / lim.yaw_rate_max);
-    };
-    int changed = 0;
-    for (double x = 11.0; x < 14.05; x += 0.25)
-    {
-        const PlanResult f0 = planAt(x, 0.0, false), f1 = planAt(x, M_PI, false);
-        ASSERT_EQ(f0.status, PlanResult::Status::Goal);
-        EXPECT_LT((f0.goal - f1.goal).norm(), 1e-9) << "x " << x << ": without yaw_time the yaw must not matter";
-        const PlanResult r0 = planAt(x, 0.0, true), r1 = planAt(x, M_PI, true);
-        ASSERT_EQ(r0.status, PlanResult::Status::Goal);
-        ASSERT_EQ(r1.status, PlanResult::Status::Goal);
-        EXPECT_LE(cost(r0, x, 0.0), cost(r1, x, 0.0) + 1e-9) << "x " << x;
-        EXPECT_LE(cost(r1, x, M_PI), cost(r0, x, M_PI) + 1e-9) << "x " << x;
-        changed += (r0.goal - r1.goal).norm() > 1e-9;
-    }
-    EXPECT_GE(changed, 1) << "the heading never changed the choice: the test shows nothing";
 }
 
 TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)

@@ -161,3 +161,87 @@ TEST(TrajectoryPlanner, PlansAroundWallWithMovingStart)
     EXPECT_TRUE(esc.start_relaxed);
     EXPECT_EQ(esc.status, PlanStatus::ok) << toString(esc.status);
 }
+
+TEST(TrajectoryPlanner, PassesTheGoalAtSpeedAndStopsInKnownFreeSpace)
+{
+    BoxWorld w = wallWorld();
+    TrajectoryPlannerParams params;
+    params.search.time_budget = 2.0;
+    TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
+    TrajectoryRequest req;
+    req.start_p = {3, 2, 1.5}, req.start_v = {1.5, 0, 0};
+    req.goal_p = {7, 2, 1.5}, req.goal_yaw = 0.0;
+    req.pass_through = true;
+    req.next = Eigen::Vector3d(7, 6, 1.5);  // the next target: the tail turns towards it
+    req.next_yaw = 1.0;
+    auto speedAtGoal = [&](const TrajectoryResult &r)
+    {
+        double best = 1e9, v = 0;
+        for (const TrajectorySample &s : r.trajectory.samples())
+            if ((s.p - req.goal_p).norm() < best)
+                best = (s.p - req.goal_p).norm(), v = s.v.norm();
+        return v;
+    };
+    auto expectSafe = [&](const TrajectoryResult &r)
+    {
+        ASSERT_EQ(r.status, PlanStatus::ok) << toString(r.status);
+        const auto &s = r.trajectory.samples();
+        for (std::size_t k = 1; k < s.size(); ++k)
+            ASSERT_TRUE(w.segmentFn()(s[k - 1].p, s[k].p)) << k;
+        EXPECT_LE(s.back().v.norm(), 1e-12);                        // at rest ...
+        EXPECT_TRUE(w.point(s.back().p));                           // ... in free space
+        EXPECT_LE((r.waypoints.back() - req.goal_p).norm(), 1e-9);  // waypoints end at the goal
+    };
+    TrajectoryResult r = planner.plan(req);
+    expectSafe(r);
+    ASSERT_EQ(r.tail.size(), 1u);
+    EXPECT_NEAR((r.tail.front() - req.goal_p).normalized().dot(Eigen::Vector3d(0, 1, 0)), 1.0, 1e-9);
+    EXPECT_GT(speedAtGoal(r), 0.5);
+    EXPECT_LT(r.trajectory.goalTime(), r.trajectory.duration());
+
+    // The next target behind the wall: the tail runs straight on, and only as far as is free.
+    req.goal_p = {8.6, 2, 1.5};
+    req.next = Eigen::Vector3d(12, 2, 1.5);
+    r = planner.plan(req);
+    expectSafe(r);
+    ASSERT_EQ(r.tail.size(), 1u);
+    EXPECT_LE(r.tail.front().x(), 9.8 - w.radius);
+    EXPECT_GT(speedAtGoal(r), 0.5);
+
+    // No room past the goal: the trajectory stops at it (goal time = end).
+    req.goal_p = {9.5, 2, 1.5};
+    req.next.reset();
+    r = planner.plan(req);
+    expectSafe(r);
+    EXPECT_TRUE(r.tail.empty());
+    EXPECT_LE((r.trajectory.samples().back().p - req.goal_p).norm(), 1e-9);
+    EXPECT_DOUBLE_EQ(r.trajectory.goalTime(), r.trajectory.duration());
+
+    // Random goals and next targets in the room: every trajectory valid, within the limits'
+    // speed and at rest in free space, passing its goal within the tolerance.
+    std::mt19937 rng(3);
+    std::uniform_real_distribution<double> X(0.5, 19.5), Y(0.5, 9.5), Z(0.5, 2.5), V(-1.5, 1.5);
+    int passed = 0;
+    for (int trial = 0; trial < 40; ++trial)
+    {
+        req.start_p = {X(rng), Y(rng), Z(rng)}, req.start_v = {V(rng), V(rng), 0.2 * V(rng)};
+        req.goal_p = {X(rng), Y(rng), Z(rng)};
+        req.next = Eigen::Vector3d(X(rng), Y(rng), Z(rng));
+        req.goal_yaw = V(rng);
+        if (!w.point(req.start_p) || !w.point(req.goal_p) ||
+            !w.segmentFn()(req.start_p, req.start_p + req.start_v * 0.7))
+            continue;
+        SCOPED_TRACE(trial);
+        r = planner.plan(req);
+        expectSafe(r);
+        for (const TrajectorySample &s : r.trajectory.samples())
+            ASSERT_LE(s.v.cwiseAbs().maxCoeff(), req.limits.v_max * 1.001);
+        if (r.tail.empty())
+            continue;
+        ++passed;
+        const TrajectorySample g = r.trajectory.sample(r.trajectory.goalTime());
+        EXPECT_LE((g.p - req.goal_p).norm(), planner.params().pass_tolerance + 0.03);
+        EXPECT_NEAR(wrapAngle(g.yaw - req.goal_yaw), 0.0, 1e-9);
+    }
+    EXPECT_GT(passed, 10);
+}

@@ -193,3 +193,90 @@ TEST(TimeParameterization, TypicalPathIsFlownNearFullSpeed)
     EXPECT_GT(tr->length(), pathLength(w) - 1.0);  // blends cut corners, a little
     EXPECT_GT(tr->length() / tr->duration(), 1.5);
 }
+
+namespace
+{
+    // Index of the sample nearest to p.
+    std::size_t nearestSample(const Trajectory &tr, const Eigen::Vector3d &p)
+    {
+        std::size_t g = 0;
+        for (std::size_t k = 1; k < tr.size(); ++k)
+            if ((tr.samples()[k].p - p).norm() < (tr.samples()[g].p - p).norm())
+                g = k;
+        return g;
+    }
+}  // namespace
+
+TEST(TimeParameterization, PassThroughKeepsSpeedAtTheGoalAndStopsInTheCorridor)
+{
+    // The L corridor: the goal is the corner, the tail runs 2 m up the second leg.
+    BoxWorld world;
+    world.boxes = {{{-5, 0.5, -1}, {9.5, 15, 4}},
+                   {{-5, -5, -1}, {15, -0.5, 4}},
+                   {{10.5, -5, -1}, {15, 15, 4}},
+                   {{-5, -5, -2}, {15, 15, 0}},
+                   {{-5, -5, 3}, {15, 15, 5}}};
+    const Eigen::Vector3d goal(10, 0, 1.5);
+    const Waypoints toGoal{{0, 0, 1.5}, goal}, w{{0, 0, 1.5}, goal, {10, 2, 1.5}};
+    VehicleLimits lim;
+    TimeParameterization tp(world.fn(), lim);
+    auto stop = tp.compute(toGoal, Eigen::Vector3d::Zero(), 0.0, 1.0);
+    ASSERT_TRUE(stop);
+    EXPECT_LE(stop->samples()[nearestSample(*stop, goal)].v.norm(), 1e-12);  // at rest at the goal
+
+    PassThrough pass;
+    pass.goal = goal;
+    pass.next_yaw = M_PI / 2;
+    auto tr = tp.compute(w, Eigen::Vector3d(1.0, 0, 0), 0.0, 1.0, pass);
+    ASSERT_TRUE(tr);
+    expectLimits(*tr, lim);
+    const std::size_t g = nearestSample(*tr, goal);
+    const TrajectorySample &at = tr->samples()[g];
+    EXPECT_LE((at.p - goal).norm(), pass.tolerance + 1e-3);
+    EXPECT_GT(at.v.norm(), 0.8);  // a 90 degree turn within 0.1 m of the corner, not a stop
+    EXPECT_NEAR(tr->goalTime(), at.t, 1e-12);
+    EXPECT_NEAR(tp.stats().goal_time, at.t, 1e-12);
+    EXPECT_LT(tr->goalTime(), tr->duration());
+    EXPECT_LT(tr->goalTime(), stop->duration());      // reaches the goal sooner than stopping there
+    EXPECT_NEAR(wrapAngle(at.yaw - 1.0), 0.0, 1e-9);  // the goal's view when passing it
+    // Safety: every step in the corridor, at rest at the tail's end, turned towards next_yaw.
+    const auto &s = tr->samples();
+    for (std::size_t k = 1; k < s.size(); ++k)
+        ASSERT_TRUE(world.segment(s[k - 1].p, s[k].p)) << "sample " << k;
+    EXPECT_LE((s.back().p - w.back()).norm(), 1e-9);
+    EXPECT_LE(s.back().v.norm(), 1e-12);
+    EXPECT_GT(s.back().yaw, 1.0 + 0.1);
+    EXPECT_LE(s.back().yaw, M_PI / 2 + 1e-9);
+}
+
+TEST(TimeParameterization, PassThroughOnAStraightLineKeepsFullSpeed)
+{
+    VehicleLimits lim;
+    TimeParameterization tp([](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, lim);
+    const Eigen::Vector3d goal(3, 0, 1);
+    PassThrough pass;
+    pass.goal = goal;
+    auto tr = tp.compute({{0, 0, 1}, goal, {5, 0, 1}}, Eigen::Vector3d(2, 0, 0), 0.0, 0.0, pass);
+    ASSERT_TRUE(tr);
+    expectLimits(*tr, lim);
+    EXPECT_GT(tr->samples()[nearestSample(*tr, goal)].v.norm(), 0.99 * lim.v_max);
+    EXPECT_NEAR(tr->goalTime(), 1.5, 0.05);
+    EXPECT_LE(tr->samples().back().v.norm(), 1e-12);
+    EXPECT_NEAR(tr->samples().back().yaw, 0.0, 1e-12);  // no next yaw: the goal yaw is held
+}
+
+TEST(TimeParameterization, PassThroughRefusesAGoalYawItCannotReachInTime)
+{
+    VehicleLimits lim;
+    TimeParameterization tp([](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, lim);
+    PassThrough pass;
+    pass.goal = {0.5, 0, 1};
+    // 0.5 m at 2 m/s: a quarter second, far too short for a half turn at 1.57 rad/s.
+    EXPECT_FALSE(tp.compute({{0, 0, 1}, pass.goal, {2.5, 0, 1}}, Eigen::Vector3d(2, 0, 0), 0.0, 3.0, pass));
+    EXPECT_TRUE(tp.stats().yaw_late);
+    // Stopping at the goal is always possible: the trajectory hovers there while it turns.
+    auto stop = tp.compute({{0, 0, 1}, pass.goal}, Eigen::Vector3d(2, 0, 0), 0.0, 3.0);
+    ASSERT_TRUE(stop);
+    EXPECT_NEAR(stop->samples().back().yaw, 3.0, 1e-9);
+    EXPECT_FALSE(tp.stats().yaw_late);
+}

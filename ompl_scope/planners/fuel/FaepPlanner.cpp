@@ -207,5 +207,7 @@ namespace ompl_scope
         r.goal = head.back();
         r.yaw = middle;
         r.path = std::move(head);
+        r.next = second_.goal;  // the first stage is passed at speed towards the second
+        r.next_yaw = second_.yaw;
     }
 }  // namespace ompl_scope

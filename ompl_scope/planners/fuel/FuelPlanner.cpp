@@ -165,6 +165,11 @@ namespace ompl_scope
             Waypoints path;
             if (cost.length(s.position, g.position, &path) < params_.unreachable)
                 r.path = std::move(path);
+            if (refined.views.size() > 1)  // the refined tour's next viewpoint: passed towards at speed
+            {
+                r.next = refined.views[1].position;
+                r.next_yaw = refined.views[1].yaw;
+            }
             finishGoal(ctx, refined, r);
             lastGoal_ = r.goal;
         }

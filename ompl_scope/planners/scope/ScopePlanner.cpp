@@ -40,27 +40,15 @@ namespace ompl_scope
                              "0.0:0.05:0.9");
         declareParam<double>("min_goal_distance", this, &ScopePlanner::setMinGoalDistance,
                              &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
-        declareParam<double>("goal_keep_radius", this, &ScopePlanner::setGoalKeepRadius,
-                             &ScopePlanner::getGoalKeepRadius, "0.0:0.05:3.0");
-        declareParam<int>("dither_goals", this, &ScopePlanner::setDitherGoals, &ScopePlanner::getDitherGoals, "0:1:20");
-        declareParam<double>("dither_radius", this, &ScopePlanner::setDitherRadius, &ScopePlanner::getDitherRadius,
-                             "0.1:0.1:5.0");
-        declareParam<double>("dither_gain", this, &ScopePlanner::setDitherGain, &ScopePlanner::getDitherGain,
-                             "0.0:0.5:50.0");
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
-        declareParam<bool>("last_leg_search", this, &ScopePlanner::setLastLegSearch, &ScopePlanner::getLastLegSearch,
-                           "0,1");
         declareParam<bool>("secondary_yaw", this, &ScopePlanner::setSecondaryYaw, &ScopePlanner::getSecondaryYaw,
                            "0,1");
-        declareParam<bool>("yaw_time", this, &ScopePlanner::setYawTime, &ScopePlanner::getYawTime, "0,1");
         declareParam<double>("viewpoint_tolerance", this, &ScopePlanner::setViewpointTolerance,
                              &ScopePlanner::getViewpointTolerance, "0.0:0.05:0.9");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
         declareParam<int>("sequence_length", this, &ScopePlanner::setSequenceLength, &ScopePlanner::getSequenceLength,
                           "0:1:7");
-        declareParam<bool>("lookahead_graph", this, &ScopePlanner::setLookaheadGraph, &ScopePlanner::getLookaheadGraph,
-                           "0,1");
         declareParam<bool>("use_pir", this, &ScopePlanner::setUsePir, &ScopePlanner::getUsePir, "0,1");
         declareParam<bool>("use_rsp", this, &ScopePlanner::setUseRsp, &ScopePlanner::getUseRsp, "0,1");
         declareParam<bool>("use_pp", this, &ScopePlanner::setUsePp, &ScopePlanner::getUsePp, "0,1");
@@ -89,7 +77,6 @@ namespace ompl_scope
         rspRuns_ = 0;
         haveGoal_ = false;
         goalCluster_ = -1;
-        recentGoals_.clear();
     }
 
     void ScopePlanner::ensureGraph(const PlanningContext &ctx)
@@ -191,17 +178,13 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "regions");
             updateRegions(ctx, activated);
         }
-        // Commitment: fly on while the target cluster lives (and, with goal_keep_radius, while a
-        // cluster re-made from it, a new id, still offers a viewpoint at the goal; off by
-        // default, ScopePlanner.md). A frontier that cannot be cleared keeps its cells, so the
+        // Commitment: fly on while the target cluster lives. A frontier that cannot be cleared keeps its cells, so the
         // vehicle arrives and the frontier stage can retire it; switching targets before arrival
         // would circle such frontier forever.
         if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() && !ctx.blacklist.contains(goal_))
         {
             const FrontierCluster *cur = ctx.frontier.find(goalCluster_);
-            if (cur == nullptr || cur->viewpoints.empty())
-                cur = goalKeepRadius_ > 0 ? ctx.frontier.clusterWithViewpointNear(goal_, goalKeepRadius_) : nullptr;
-            if (cur != nullptr)
+            if (cur != nullptr && !cur->viewpoints.empty())
             {
                 goalCluster_ = cur->id;
                 return PlanResult::keep(goalCluster_);

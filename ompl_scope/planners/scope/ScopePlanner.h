@@ -34,11 +34,9 @@ namespace ompl_scope
                                                        const std::function<bool()> &viewpointSeenFromVehicle,
                                                        bool trim);
 
-    /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive;
-        with len (one entry per viewpoint), a leg is max(straight line, len[j]) long: a lower bound
-        of the path around walls. */
+    /** \brief scopeNextLegTimes() for viewpoint i alone, arrived at along the unit direction arrive. */
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
-                            double vMax, double aMax, const std::vector<double> *len = nullptr);
+                            double vMax, double aMax);
 
     /** \brief Second leg of a two-viewpoint sequence: for each viewpoint i, the time on to the nearest
         other one (straight line at vMax plus t_init for turning from the unit arrival direction
@@ -50,12 +48,7 @@ namespace ompl_scope
         each leg at vMax along the straight line plus t_init for turning onto it, the first from the
         unit direction arrive, the later ones from the leg before. 0 when pts has one point. */
     double scopeOpenPathTime(const std::vector<Eigen::Vector3d> &pts, std::size_t from, const Eigen::Vector3d &arrive,
-                             double vMax, double aMax);
-    /** \brief True when the goal next would make the last recent.size() + 1 goals (recent: position,
-        coverage when set; at least n of them) lie within radius of their mean while coverage grew
-        less than gain since the first of them: the proximal planner is circling one spot. */
-    bool scopeDithering(const std::vector<std::pair<Eigen::Vector3d, double>> &recent, const Eigen::Vector3d &next,
-                        double coverage, int n, double radius, double gain);
+                             double vMax, double aMax, std::size_t *first = nullptr);
 
     /** \brief Algorithm 2: C_ij = min over node pairs of d_skel (C_0j from the vehicle's search gs),
         an open symmetric TSP from the vehicle (node 0), the tour's first region and its node nearest
@@ -163,25 +156,6 @@ namespace ompl_scope
         void setSwitchMargin(double v) { switchMargin_ = v; }
         /** \brief See setSwitchMargin(). */
         double getSwitchMargin() const { return switchMargin_; }
-        /** \brief Keep the goal while a re-made cluster offers a viewpoint this close to it (m; 0:
-            only while the target cluster keeps its id). */
-        void setGoalKeepRadius(double v) { goalKeepRadius_ = v; }
-        /** \brief See setGoalKeepRadius(). */
-        double getGoalKeepRadius() const { return goalKeepRadius_; }
-        /** \brief Commit on dithering: when this many goals in a row (goal changes over 0.3 m) lay
-            within dither_radius of their mean with less than dither_gain of new coverage, and the
-            next one would too, fly on to the current goal instead (0: off). */
-        void setDitherGoals(int n) { ditherGoals_ = n; }
-        /** \brief See setDitherGoals(). */
-        int getDitherGoals() const { return ditherGoals_; }
-        /** \brief Radius of a dithering area (m); see setDitherGoals(). */
-        void setDitherRadius(double r) { ditherRadius_ = r; }
-        /** \brief See setDitherRadius(). */
-        double getDitherRadius() const { return ditherRadius_; }
-        /** \brief Coverage (m^3) that counts as progress over the dithering goals. */
-        void setDitherGain(double g) { ditherGain_ = g; }
-        /** \brief See setDitherGain(). */
-        double getDitherGain() const { return ditherGain_; }
         /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
         /** \brief See setMinGoalDistance(). */
@@ -192,25 +166,13 @@ namespace ompl_scope
         void setTrimRoute(bool v) { trimRoute_ = v; }
         /** \brief See setTrimRoute(). */
         bool getTrimRoute() const { return trimRoute_; }
-        /** \brief With trim_route: when the route keeps the candidate node, test its last leg (node to
-            viewpoint) and, when it is blocked, cost and fly the bounded A* path around instead of the
-            straight line (false: the straight line, unchecked). */
-        void setLastLegSearch(bool v) { lastLegSearch_ = v; }
-        /** \brief See setLastLegSearch(). */
-        bool getLastLegSearch() const { return lastLegSearch_; }
         /** \brief Secondary targets turn the viewpoint's yaw towards the activated nodes one hop
             from the primary (the paper's III-C; false: the viewpoint's own yaw, most gain). */
         void setSecondaryYaw(bool v) { secondaryYaw_ = v; }
         /** \brief See setSecondaryYaw(). */
         bool getSecondaryYaw() const { return secondaryYaw_; }
-        /** \brief C_pos at least the time to turn to the viewpoint's yaw at yaw_rate_max (the
-            frontier planners' rule; false: the paper's C_pos, translation only). */
-        void setYawTime(bool v) { yawTime_ = v; }
-        /** \brief See setYawTime(). */
-        bool getYawTime() const { return yawTime_; }
         /** \brief A candidate's viewpoint: of those with at least (1 - tolerance) of the most gain
-            its clusters offer, the quickest to reach in a straight line (with yaw_time: or to turn to; 0: the most gain, the
-            paper's rule). */
+            its clusters offer, the quickest to reach in a straight line (0: the most gain, the paper's rule). */
         void setViewpointTolerance(double v) { viewpointTolerance_ = v; }
         /** \brief See setViewpointTolerance(). */
         double getViewpointTolerance() const { return viewpointTolerance_; }
@@ -227,11 +189,6 @@ namespace ompl_scope
         void setSequenceLength(int n) { sequenceLength_ = n; }
         /** \brief See setSequenceLength(). */
         int getSequenceLength() const { return sequenceLength_; }
-        /** \brief Lookahead legs around walls: at least d_skel between the two candidate nodes less
-            each viewpoint's distance to its node (false: the straight line only). */
-        void setLookaheadGraph(bool v) { lookaheadGraph_ = v; }
-        /** \brief See setLookaheadGraph(). */
-        bool getLookaheadGraph() const { return lookaheadGraph_; }
         /** \brief Isolation priority (false: the "w/o PIR" ablation). */
         void setUsePir(bool v) { usePir_ = v; }
         /** \brief See setUsePir(). */
@@ -258,6 +215,7 @@ namespace ompl_scope
             double cost{0.0};
             bool routed{false};                  // route holds route(): costed with trim_route
             std::vector<Eigen::Vector3d> route;  // skeleton nodes flown to vp (the flight hint)
+            const Viewpoint *next{nullptr};      // the sequence's next viewpoint after vp, if any
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);
@@ -270,8 +228,6 @@ namespace ompl_scope
         bool regionSequence(const PlanningContext &ctx, const GraphSearch &gs, const std::vector<int> &activated,
                             Candidate &out);
         bool nearGoal(const Candidate &c) const;  // within 1 m of the current goal: switch_margin applies
-        std::vector<double> legsAround(const std::vector<Candidate> &cands, const std::vector<Eigen::Vector3d> &vps,
-                                       std::size_t i) const;
         std::size_t bestOfSequence(const PlanningContext &ctx, std::vector<Candidate> &cands,
                                    const std::vector<Eigen::Vector3d> &vps, const std::vector<Eigen::Vector3d> &arrive,
                                    const std::vector<std::size_t> &costed, std::size_t best) const;
@@ -287,21 +243,13 @@ namespace ompl_scope
         double startRange_{5.0};
         double assignRange_{5.0};
         double switchMargin_{0.25};
-        double goalKeepRadius_{0.0};  // off: 0.5 (nearest frontier's) halved the goal changes but did not pay (README)
         double minGoalDist_{0.75};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
         bool trimRoute_{true};   // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{1.0};  // with sequence_length 4: 20 seeds, faster on every scene (ScopePlanner.md)
-        bool lookaheadGraph_{false};
         int sequenceLength_{4};
-        bool lastLegSearch_{false};
         bool secondaryYaw_{true};
-        bool yawTime_{false};
         double viewpointTolerance_{0.2};  // 20 seeds: faster on every scene (ScopePlanner.md, session 9)
-        int ditherGoals_{0};  // off: 4 (one short of the livelock guard) cost the tunnel 5 s (ScopePlanner.md)
-        double ditherRadius_{1.5};
-        double ditherGain_{2.0};
-        std::vector<std::pair<Eigen::Vector3d, double>> recentGoals_;  // (goal, coverage when set)
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).

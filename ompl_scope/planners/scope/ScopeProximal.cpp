@@ -2,9 +2,6 @@
 // secondary targets for the yaw.
 #include "ompl_scope/planners/scope/ScopePlanner.h"
 
-#include "ompl_scope/planners/FrontierCost.h"
-#include "ompl_scope/planners/GoalHistory.h"
-
 #include <algorithm>
 #include <cmath>
 #include <functional>
@@ -21,15 +18,6 @@ namespace ompl_scope
             t += 2.0 * a / aMax;
         return t;
     }
-
-    namespace
-    {
-        // Time to turn from yaw to the viewpoint's yaw at the vehicle's yaw rate (yaw_time).
-        double yawTurnTime(double vpYaw, double yaw, const VehicleLimits &lim)
-        {
-            return std::abs(std::remainder(vpYaw - yaw, 2.0 * M_PI)) / lim.yaw_rate_max;
-        }
-    }  // namespace
 
     double scopePositionCost(const std::vector<Eigen::Vector3d> &path, const Eigen::Vector3d &v0, double vMax,
                              double aMax, double vzMax)
@@ -94,8 +82,6 @@ namespace ompl_scope
             const double len = d.norm();
             double q =
                 len < 1e-9 ? 0.0 : len / lim.v_max + scopeInitTime(ctx.state.velocity, d / len, lim.v_max, lim.a_max);
-            if (yawTime_)
-                q = std::max(q, yawTurnTime(vp.yaw, ctx.state.yaw, lim));
             // Goal stability, as between candidates: near-equal viewpoints must not trade places.
             return haveGoal_ && (vp.position - goal_).norm() < 1.0 ? q * (1.0 - switchMargin_) : q;
         };
@@ -169,14 +155,11 @@ namespace ompl_scope
     }  // namespace
 
     double scopeNextLegTime(const std::vector<Eigen::Vector3d> &vp, std::size_t i, const Eigen::Vector3d &arrive,
-                            double vMax, double aMax, const std::vector<double> *len)
+                            double vMax, double aMax)
     {
         return minOverOthers(vp, i,
-                             [&](std::size_t j, const Eigen::Vector3d &d, double straight)
-                             {
-                                 const double L = len != nullptr ? std::max(straight, (*len)[j]) : straight;
-                                 return L / vMax + scopeInitTime(arrive * vMax, d / straight, vMax, aMax);
-                             });
+                             [&](std::size_t, const Eigen::Vector3d &d, double len)
+                             { return len / vMax + scopeInitTime(arrive * vMax, d / len, vMax, aMax); });
     }
 
     std::vector<double> scopeNextLegTimes(const std::vector<Eigen::Vector3d> &vp,
@@ -189,7 +172,7 @@ namespace ompl_scope
     }
 
     double scopeOpenPathTime(const std::vector<Eigen::Vector3d> &pts, std::size_t from, const Eigen::Vector3d &arrive,
-                             double vMax, double aMax)
+                             double vMax, double aMax, std::size_t *first)
     {
         // At most sequence_length (7) points: every order of the others, (n - 1)! of them.
         std::vector<std::size_t> rest;
@@ -214,6 +197,8 @@ namespace ompl_scope
                 }
                 at = j;
             }
+            if (t < best && first != nullptr)
+                *first = rest.front();
             best = std::min(best, t);
         } while (std::next_permutation(rest.begin(), rest.end()));
         return best;
@@ -238,16 +223,6 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> out;
         for (std::size_t i = span.first; i < span.second; ++i)
             out.push_back(pos(i));
-        // The candidate node sees its frontier, not necessarily its viewpoint: a blocked last leg
-        // would cost too little (the trajectory stage would fly around it anyway).
-        if (trimRoute_ && lastLegSearch_ && span.second == ids.size() && span.second > span.first &&
-            !ctx.checker.segmentFreeInGrid(out.back(), c.vp->position))
-        {
-            FrontierCost around(ctx.checker, ctx.problem.vehicle);  // bounded A*, as the frontier planners'
-            Waypoints w;
-            if (around.pathLength(out.back(), c.vp->position, &w))
-                out.insert(out.end(), w.begin() + 1, w.end() - 1);
-        }
         return out;
     }
 
@@ -322,8 +297,6 @@ namespace ompl_scope
                 path.push_back(q);
             path.push_back(c.vp->position);
             c.cost = scopePositionCost(path, ctx.state.velocity, lim.v_max, lim.a_max, lim.v_max);
-            if (yawTime_)  // a near viewpoint facing the other way is not a quick one
-                c.cost = std::max(c.cost, yawTurnTime(c.vp->yaw, ctx.state.yaw, lim));
             const Eigen::Vector3d last = path.back() - path[path.size() - 2];
             arrive[i] = last.norm() > 1e-9 ? Eigen::Vector3d(last.normalized()) : Eigen::Vector3d::Zero();
             if (seqN > 0)
@@ -352,11 +325,7 @@ namespace ompl_scope
             if (lookahead_ > 0.0)
             {
                 // A two-viewpoint sequence: do not fly past a viewpoint that must be come back to.
-                std::vector<double> around;
-                if (lookaheadGraph_)
-                    around = legsAround(cands, vps, i);
-                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive[i], lim.v_max, lim.a_max,
-                                                        lookaheadGraph_ ? &around : nullptr);
+                c.cost += lookahead_ * scopeNextLegTime(vps, i, arrive[i], lim.v_max, lim.a_max);
             }
             // Stay on the current goal unless another is better by the margin (no oscillation).
             if (nearGoal(c))
@@ -378,23 +347,6 @@ namespace ompl_scope
         return haveGoal_ && (c.vp->position - goal_).norm() < 1.0;
     }
 
-    std::vector<double> ScopePlanner::legsAround(const std::vector<Candidate> &cands,
-                                                 const std::vector<Eigen::Vector3d> &vps, std::size_t i) const
-    {
-        // d_skel from candidate i's node, less both viewpoints' offsets from their nodes.
-        const double aheadRange = 4.0 * startRange_;  // search radius, and the leg when beyond it
-        const Eigen::Vector3d ni = graph_->nodes()[cands[i].node].position;
-        const GraphSearch from = graph_->search({{cands[i].node, 0.0}}, aheadRange);
-        std::vector<double> around(cands.size(), 0.0);
-        for (std::size_t j = 0; j < cands.size(); ++j)
-        {
-            const double d = from.dist[cands[j].node];
-            const Eigen::Vector3d nj = graph_->nodes()[cands[j].node].position;
-            around[j] = d >= SkeletonGraph::kInf ? aheadRange : d - (vps[i] - ni).norm() - (vps[j] - nj).norm();
-        }
-        return around;
-    }
-
     std::size_t ScopePlanner::bestOfSequence(const PlanningContext &ctx, std::vector<Candidate> &cands,
                                              const std::vector<Eigen::Vector3d> &vps,
                                              const std::vector<Eigen::Vector3d> &arrive,
@@ -410,7 +362,9 @@ namespace ompl_scope
         for (std::size_t k = 0; k < costed.size(); ++k)
         {
             Candidate &c = cands[costed[k]];
-            c.cost += lookahead_ * scopeOpenPathTime(pts, k, arrive[costed[k]], lim.v_max, lim.a_max);
+            std::size_t first = k;
+            c.cost += lookahead_ * scopeOpenPathTime(pts, k, arrive[costed[k]], lim.v_max, lim.a_max, &first);
+            c.next = first != k ? cands[costed[first]].vp : nullptr;
             if (nearGoal(c))
                 c.cost *= 1.0 - switchMargin_;
             if (c.cost < bestCost || (c.cost == bestCost && costed[k] < best))
@@ -447,16 +401,6 @@ namespace ompl_scope
         return g1 >= 0.8 * g0 ? yaw : c.vp->yaw;
     }
 
-    bool scopeDithering(const std::vector<std::pair<Eigen::Vector3d, double>> &recent, const Eigen::Vector3d &next,
-                        double coverage, int n, double radius, double gain)
-    {
-        if (n <= 0 || (int)recent.size() < n)
-            return false;
-        std::vector<std::pair<Eigen::Vector3d, double>> goals = recent;
-        goals.emplace_back(next, coverage);
-        return goalsCircleOneSpot(goals, coverage, radius, gain);
-    }
-
     PlanResult ScopePlanner::emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
                                   const std::vector<int> &activated)
     {
@@ -464,20 +408,13 @@ namespace ompl_scope
         double dyaw = std::abs(std::remainder(yaw - goalYaw_, 2.0 * M_PI));
         if (haveGoal_ && ctx.remaining_s > 0.0 && (c.vp->position - goal_).norm() < 0.3 && dyaw < 0.3)
             return PlanResult::keep(c.node);
-        const bool moved = !haveGoal_ || (c.vp->position - goal_).norm() > 0.3;
-        // Re-made clusters can offer a slightly different best viewpoint every iteration; circling
-        // them gains nothing (and looks like a livelock): fly on to the current goal first.
-        if (moved && haveGoal_ && ctx.remaining_s > 0.0 && !ctx.blacklist.contains(goal_) &&
-            scopeDithering(recentGoals_, c.vp->position, ctx.map.coverage(), ditherGoals_, ditherRadius_, ditherGain_))
-            return PlanResult::keep(goalCluster_);
-        if (moved && ditherGoals_ > 0)
-        {
-            recentGoals_.emplace_back(c.vp->position, ctx.map.coverage());
-            if ((int)recentGoals_.size() > ditherGoals_)
-                recentGoals_.erase(recentGoals_.begin());
-        }
         PlanResult r = PlanResult::makeGoal(c.vp->position, yaw, c.node);
         r.path = c.routed ? c.route : route(ctx, gs, c);  // the path hint along the skeleton
+        if (c.next != nullptr)  // the sequence's next viewpoint: the flight passes the goal towards it
+        {
+            r.next = c.next->position;
+            r.next_yaw = c.next->yaw;
+        }
         haveGoal_ = true;
         goalCluster_ = c.cluster->id;
         goal_ = c.vp->position;
