@@ -151,6 +151,13 @@ TEST(ScopeProximal, SequenceTakesTheNearerEndOfTheLineFirst)
     EXPECT_GT(nearest.goal.x(), x0);
     EXPECT_LT(sequence.goal.x(), x0);
     EXPECT_FALSE(w.blacklist.contains(sequence.goal));
+    // The answer names the sequence's next viewpoint, the near one ahead (x = 13.0), so that the
+    // flight passes the goal behind at speed towards it; the one-step rule names none.
+    ASSERT_TRUE(sequence.next.has_value());
+    EXPECT_GT(sequence.next->x(), x0);
+    EXPECT_LT(sequence.next->x(), 15.0);
+    EXPECT_FALSE(std::isnan(sequence.next_yaw));
+    EXPECT_FALSE(nearest.next.has_value());
 }
 
 TEST(ScopeProximal, BlacklistedViewpointsAreNotTargeted)

@@ -70,3 +70,22 @@ TEST(Flight, BrakeFromStopsAtTheAccelerationLimit)
     const Trajectory z = brakeFrom(r, 3.0);
     EXPECT_EQ(z.size(), 1u);
 }
+
+TEST(Flight, ReplanBeforeEndCountsFromTheGoalPassage)
+{
+    Flight f;
+    f.cur = line();  // ends at t = 2 s
+    // Ends at its goal: remaining() is the time to the end, whatever the planner's threshold.
+    EXPECT_NEAR(f.remaining(0.5), 1.5, 1e-9);
+    EXPECT_NEAR(f.remainingFor(0.5, 0.5), 1.5, 1e-9);
+    EXPECT_NEAR(f.untilEnd(0.5), 1.5, 1e-9);
+    // Passes its goal at t = 1 s and flies on along its tail to t = 2 s.
+    f.cur.setGoalTime(1.0);
+    EXPECT_NEAR(f.remaining(0.5), 0.5, 1e-9);
+    EXPECT_NEAR(f.untilEnd(0.5), 1.5, 1e-9);
+    // A planner asked 0.5 s before the end is asked as the goal is passed ...
+    EXPECT_NEAR(f.remainingFor(0.5, 0.5), 1.0, 1e-9);
+    EXPECT_NEAR(f.remainingFor(1.0, 0.5), 0.5, 1e-9);
+    // ... and never beyond the tail's end.
+    EXPECT_NEAR(f.remainingFor(0.5, 3.0), 1.5, 1e-9);
+}
