@@ -106,9 +106,6 @@ namespace ompl_scope
     {
         s_.clear(), v_.clear(), time_.clear(), piece_.clear(), pieceStart_.clear();
         std::vector<Geo> g0, g1;  // geometry at the two ends of each interval, in its piece
-        const bool capped = std::isfinite(lim.cap_v);
-        std::size_t capAt = 0;  // sample nearest lim.cap_at
-        double capDist = std::numeric_limits<double>::infinity();
         double S = 0.0;
         for (std::size_t p = 0; p < pieces_.size(); ++p)
         {
@@ -120,8 +117,6 @@ namespace ompl_scope
             pc.eval(0.0, pos, prev.t, prev.k);
             for (int i = 0; i < n; ++i)
             {
-                if (capped && (pos - lim.cap_at).norm() < capDist)
-                    capDist = (pos - lim.cap_at).norm(), capAt = s_.size();
                 Geo next;
                 pc.eval(pc.length * (i + 1) / n, pos, next.t, next.k);
                 s_.push_back(S + pc.length * i / n);
@@ -150,8 +145,6 @@ namespace ompl_scope
             const bool stop = piece_[k] != piece_[k - 1] && pieces_[piece_[k - 1]].stop_at_end;
             w[k] = stop ? 0.0 : vl * vl;
         }
-        if (capped && capAt > 0 && capAt < N)
-            w[capAt] = std::min(w[capAt], lim.cap_v * lim.cap_v);
         w[0] = v0 * v0, w[N] = 0.0;
         double lo, hi, lo2, hi2;
         for (std::size_t k = 0; k < N; ++k)  // forward: accelerate as hard as allowed

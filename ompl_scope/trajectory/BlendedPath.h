@@ -4,7 +4,6 @@
 
 #include "ompl_scope/trajectory/PathSearch.h"
 
-#include <limits>
 #include <vector>
 
 namespace ompl_scope
@@ -43,11 +42,6 @@ namespace ompl_scope
         double a_normal;
         /** \brief Arc-length step (m). */
         double ds;
-        /** \brief Speed cap (m/s) at the profile sample nearest cap_at (e.g. a goal passed no
-            faster than its yaw turn allows); +inf: none. */
-        double cap_v{std::numeric_limits<double>::infinity()};
-        /** \brief Where cap_v applies. */
-        Eigen::Vector3d cap_at{Eigen::Vector3d::Zero()};
     };
 
     /** \brief Polyline q with an arc at each vertex i whose tangent length L[i] > 0. */

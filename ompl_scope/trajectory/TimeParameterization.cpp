@@ -9,19 +9,6 @@
 
 namespace ompl_scope
 {
-    namespace
-    {
-        // Index of the sample nearest to p.
-        std::size_t nearestSample(const std::vector<TrajectorySample> &out, const Eigen::Vector3d &p)
-        {
-            std::size_t g = 0;
-            for (std::size_t j = 1; j < out.size(); ++j)
-                if ((out[j].p - p).squaredNorm() < (out[g].p - p).squaredNorm())
-                    g = j;
-            return g;
-        }
-    }  // namespace
-
     struct TimeParameterization::Impl
     {
         TimeParameterization &self;
@@ -180,70 +167,6 @@ namespace ompl_scope
             }
             return false;
         }
-
-        // From v0 into the polyline q: at rest, aligned, a start arc, or braking along v0 first.
-        bool start(const Waypoints &q, const Eigen::Vector3d &v0)
-        {
-            using Start = TimeParamStats::Start;
-            const double speed = v0.norm();
-            bool ok = false;
-            if (speed < 1e-6)
-            {
-                self.stats_.start = Start::at_rest;
-                ok = attempt(q, 0.0);
-            }
-            else
-            {
-                const Eigen::Vector3d u0 = v0 / speed;
-                const double th0 =
-                    q.size() > 1 ? std::acos(std::clamp(u0.dot((q[1] - q[0]).normalized()), -1.0, 1.0)) : M_PI;
-                if (th0 < 1e-6)
-                {
-                    self.stats_.start = Start::aligned;
-                    ok = attempt(q, speed);
-                }
-                else if (th0 < self.params_.max_blend_turn)
-                {
-                    // Start arc: a virtual corner c ahead along v0; its blend starts at w0 tangent to
-                    // v0 (or after a straight braking lead-in when the blend is shorter than |c - w0|).
-                    const double sStop = speed * speed / (2.0 * lim.a_axis);
-                    const double Lideal = speed * speed / lim.a_normal * std::tan(0.5 * th0);
-                    std::vector<double> cand{Lideal,      1.5 * Lideal, 0.5 * sStop, sStop,
-                                             1.5 * sStop, 2 * sStop,    3 * sStop};
-                    for (double &c : cand)
-                        c = std::clamp(c, 0.02, 4.0);
-                    std::sort(cand.begin(), cand.end());
-                    for (double Lc : cand)
-                    {
-                        const Eigen::Vector3d c = q[0] + Lc * u0;
-                        if ((q[1] - c).norm() < 1e-3 || !self.segmentValid_(q[0], c) || !self.segmentValid_(c, q[1]))
-                            continue;
-                        Waypoints qc{q[0], c};
-                        qc.insert(qc.end(), q.begin() + 1, q.end());
-                        if ((ok = attempt(qc, speed)))
-                        {
-                            self.stats_.start = Start::blend;
-                            break;
-                        }
-                    }
-                }
-                if (!ok)
-                {
-                    // Brake straight along v0 (per-axis limited deceleration), then join the path.
-                    const double aAlong = lim.a_axis / u0.cwiseAbs().maxCoeff();
-                    const Eigen::Vector3d c = q[0] + (1.02 * speed * speed / (2.0 * aAlong) + 0.01) * u0;
-                    if (self.segmentValid_(q[0], c))
-                    {
-                        Waypoints qc{q[0], c};
-                        const bool direct = q.size() > 1 && self.segmentValid_(c, q[1]);
-                        self.stats_.start = direct ? Start::brake : Start::brake_and_return;
-                        qc.insert(qc.end(), q.begin() + (direct ? 1 : 0), q.end());
-                        ok = attempt(qc, speed) || attempt(qc, speed, true);
-                    }
-                }
-            }
-            return ok;
-        }
     };
 
     void TimeParameterization::stopYaw(std::vector<TrajectorySample> &out, double yaw0, double yawGoal) const
@@ -273,7 +196,10 @@ namespace ompl_scope
                                        double yawGoal)
     {
         // The goal is passed at the sample nearest to it; the view from there needs the goal yaw.
-        const std::size_t g = nearestSample(out, pass.goal);
+        std::size_t g = 0;
+        for (std::size_t j = 1; j < out.size(); ++j)
+            if ((out[j].p - pass.goal).squaredNorm() < (out[g].p - pass.goal).squaredNorm())
+                g = j;
         const double tg = out[g].t, rateMax = 0.99 * limits_.yaw_rate_max;
         const double dyaw = wrapAngle(yawGoal - yaw0);
         stats_.goal_time = tg;
@@ -316,25 +242,62 @@ namespace ompl_scope
             if ((w - q.back()).norm() > 1e-6)
                 q.push_back(w);
 
-        bool ok = im.start(q, v0);
-        // A goal yaw that needs longer than the flight to the goal: the goal is passed slower (a
-        // speed cap there, braking only as much as the turn needs) rather than stopped at. The
-        // cap is bisected between a crawl and the speed the goal was passed at.
-        const double tYaw = std::abs(wrapAngle(yawGoal - yaw0)) / (0.99 * limits_.yaw_rate_max);
-        auto late = [&] { return im.samples[nearestSample(im.samples, pass->goal)].t < tYaw - 1e-9; };
-        if (pass && ok && late())
+        using Start = TimeParamStats::Start;
+        const double speed = v0.norm();
+        bool ok = false;
+        if (speed < 1e-6)
         {
-            double hi = im.samples[nearestSample(im.samples, pass->goal)].v.norm(), lo = 0.05;
-            im.lim.cap_at = pass->goal;
-            im.lim.cap_v = lo;
-            if (im.start(q, v0) && !late())
-                for (int k = 0; k < 5; ++k)
+            stats_.start = Start::at_rest;
+            ok = im.attempt(q, 0.0);
+        }
+        else
+        {
+            const Eigen::Vector3d u0 = v0 / speed;
+            const double th0 =
+                q.size() > 1 ? std::acos(std::clamp(u0.dot((q[1] - q[0]).normalized()), -1.0, 1.0)) : M_PI;
+            if (th0 < 1e-6)
+            {
+                stats_.start = Start::aligned;
+                ok = im.attempt(q, speed);
+            }
+            else if (th0 < params_.max_blend_turn)
+            {
+                // Start arc: a virtual corner c ahead along v0; its blend starts at w0 tangent to
+                // v0 (or after a straight braking lead-in when the blend is shorter than |c - w0|).
+                const double sStop = speed * speed / (2.0 * im.lim.a_axis);
+                const double Lideal = speed * speed / im.lim.a_normal * std::tan(0.5 * th0);
+                std::vector<double> cand{Lideal, 1.5 * Lideal, 0.5 * sStop, sStop, 1.5 * sStop, 2 * sStop, 3 * sStop};
+                for (double &c : cand)
+                    c = std::clamp(c, 0.02, 4.0);
+                std::sort(cand.begin(), cand.end());
+                for (double Lc : cand)
                 {
-                    im.lim.cap_v = 0.5 * (lo + hi);
-                    (im.start(q, v0) && !late() ? lo : hi) = im.lim.cap_v;
+                    const Eigen::Vector3d c = q[0] + Lc * u0;
+                    if ((q[1] - c).norm() < 1e-3 || !segmentValid_(q[0], c) || !segmentValid_(c, q[1]))
+                        continue;
+                    Waypoints qc{q[0], c};
+                    qc.insert(qc.end(), q.begin() + 1, q.end());
+                    if ((ok = im.attempt(qc, speed)))
+                    {
+                        stats_.start = Start::blend;
+                        break;
+                    }
                 }
-            im.lim.cap_v = lo;
-            ok = im.start(q, v0);  // the fastest pass in time for the turn (late at a crawl: refused below)
+            }
+            if (!ok)
+            {
+                // Brake straight along v0 (per-axis limited deceleration), then join the path.
+                const double aAlong = im.lim.a_axis / u0.cwiseAbs().maxCoeff();
+                const Eigen::Vector3d c = q[0] + (1.02 * speed * speed / (2.0 * aAlong) + 0.01) * u0;
+                if (segmentValid_(q[0], c))
+                {
+                    Waypoints qc{q[0], c};
+                    const bool direct = q.size() > 1 && segmentValid_(c, q[1]);
+                    stats_.start = direct ? Start::brake : Start::brake_and_return;
+                    qc.insert(qc.end(), q.begin() + (direct ? 1 : 0), q.end());
+                    ok = im.attempt(qc, speed) || im.attempt(qc, speed, true);
+                }
+            }
         }
         if (!ok)
         {

@@ -265,28 +265,6 @@ TEST(TimeParameterization, PassThroughOnAStraightLineKeepsFullSpeed)
     EXPECT_NEAR(tr->samples().back().yaw, 0.0, 1e-12);  // no next yaw: the goal yaw is held
 }
 
-TEST(TimeParameterization, PassThroughSlowsDownForTheGoalYaw)
-{
-    // 2 m at 2 m/s (1 s) to a goal whose yaw is 2 rad away (1.29 s at the yaw-rate limit): the
-    // goal is passed slower, late enough for the turn, but not at rest.
-    VehicleLimits lim;
-    TimeParameterization tp([](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, lim);
-    PassThrough pass;
-    pass.goal = {2, 0, 1};
-    auto tr = tp.compute({{0, 0, 1}, pass.goal, {4, 0, 1}}, Eigen::Vector3d(2, 0, 0), 0.0, 2.0, pass);
-    ASSERT_TRUE(tr);
-    expectLimits(*tr, lim);
-    const TrajectorySample &g = tr->samples()[nearestSample(*tr, pass.goal)];
-    EXPECT_GE(g.t, 2.0 / (0.99 * lim.yaw_rate_max) - 1e-9);
-    EXPECT_NEAR(wrapAngle(g.yaw - 2.0), 0.0, 1e-9);
-    EXPECT_GT(g.v.norm(), 0.1);  // a dip only costs (dv)^2 / (2 a v): 0.29 s needs a deep one
-    EXPECT_LT(g.v.norm(), 0.99 * lim.v_max);
-    // Stopping there instead reaches the goal yaw no sooner, and then stands still.
-    auto stop = tp.compute({{0, 0, 1}, pass.goal}, Eigen::Vector3d(2, 0, 0), 0.0, 2.0);
-    ASSERT_TRUE(stop);
-    EXPECT_LE(g.t, stop->duration() + 1e-9);
-}
-
 TEST(TimeParameterization, PassThroughRefusesAGoalYawItCannotReachInTime)
 {
     VehicleLimits lim;
