@@ -1,7 +1,12 @@
 #include "ompl_scope/collision/StateSpace.h"
 
+#include "ompl_scope/util/Angle.h"
+
 #include <ompl/base/spaces/RealVectorStateSpace.h>
 #include <ompl/base/spaces/SO2StateSpace.h>
+#include <ompl/util/Exception.h>
+
+#include <cmath>
 
 namespace ob = ompl::base;
 
@@ -41,6 +46,9 @@ namespace ompl_scope
         v[0] = p.x();
         v[1] = p.y();
         v[2] = p.z();
-        s->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1)->value = yaw;
+        // SO2StateSpace asserts its bounds in distance(): wrap here, the one place states are made.
+        if (!std::isfinite(yaw))
+            throw ompl::Exception("setState", "yaw is not finite");
+        s->as<ob::CompoundState>()->as<ob::SO2StateSpace::StateType>(1)->value = wrapYaw(yaw);
     }
 }  // namespace ompl_scope

@@ -1,5 +1,7 @@
 #include "ompl_scope/frontier/Frontier.h"
 
+#include "ompl_scope/util/Angle.h"
+
 #include <Eigen/Eigenvalues>
 
 #include <algorithm>
@@ -314,7 +316,7 @@ namespace ompl_scope
                 sy += d.y() / n;
             }
         }
-        return std::atan2(sy, sx);
+        return wrapYaw(std::atan2(sy, sx));
     }
 
     int FrontierManager::visibleCount(const Eigen::Vector3d &p, double yaw,

@@ -1,8 +1,11 @@
 #include "ompl_scope/sim/ExplorationSetup.h"
 
 #include "ompl_scope/collision/StateSpace.h"
+#include "ompl_scope/util/Angle.h"
 
 #include <ompl/base/ScopedState.h>
+
+#include <cmath>
 
 namespace ob = ompl::base;
 
@@ -14,12 +17,19 @@ namespace ompl_scope
         {
             return std::make_shared<ExplorationSpaceInformation>(makeExplorationStateSpace(p.map_bounds));
         }
+
+        /** The problem with its start yaw wrapped into [-pi, pi): the first flown state has it. */
+        Problem wrapped(Problem p)
+        {
+            p.start_yaw = wrapYaw(p.start_yaw);
+            return p;
+        }
     }  // namespace
 
     ExplorationSetup::ExplorationSetup(const Problem &problem, const SimOptions &options) : SimpleSetup(makeSi(problem))
     {
         auto scene = std::make_shared<Scene>(buildScene(problem));
-        sim_ = std::make_shared<Simulator>(problem, scene, options);
+        sim_ = std::make_shared<Simulator>(wrapped(problem), scene, options);
         init();
     }
 
