@@ -1,5 +1,6 @@
 /* ompl_scope: problem files: strict YAML reading and validation. */
 #include "ompl_scope/world/Problem.h"
+#include "ompl_scope/util/Angle.h"
 #include "ompl_scope/util/Error.h"
 
 #include <yaml-cpp/yaml.h>
@@ -182,7 +183,8 @@ namespace ompl_scope
                 catch (const InputError &)
                 {
                     r.fail("scene.generator",
-                           "unknown generator '" + s.generator + "' (expected office, maze, tunnel or two_floor)");
+                           "unknown generator '" + s.generator +
+                               "' (expected office, maze, tunnel, two_floor, three_storey, atrium or ramp)");
                 }
                 if (n["seed"])
                 {
@@ -257,7 +259,7 @@ namespace ompl_scope
         if (!pb.map_bounds.contains(pb.start))
             r.fail("start.position", "outside map_bounds");
         if (st["yaw"])
-            pb.start_yaw = r.number(st["yaw"], "start.yaw");
+            pb.start_yaw = wrapYaw(r.number(st["yaw"], "start.yaw"));
 
         if (const YAML::Node s = root["sensor"])
         {

@@ -16,7 +16,8 @@ namespace ompl_scope
             const Generator *findGenerator(const std::string &name)
             {
                 for (const Generator *g :
-                     {&officeGenerator(), &mazeGenerator(), &tunnelGenerator(), &twoFloorGenerator()})
+                     {&officeGenerator(), &mazeGenerator(), &tunnelGenerator(), &twoFloorGenerator(),
+                      &threeStoreyGenerator(), &atriumGenerator(), &rampGenerator()})
                     if (name == g->name)
                         return g;
                 return nullptr;
@@ -58,7 +59,8 @@ namespace ompl_scope
                 const Generator *g = findGenerator(name);
                 if (g == nullptr)
                     throw InputError("<api>", "generator",
-                                     "unknown generator '" + name + "' (expected office, maze, tunnel or two_floor)");
+                                     "unknown generator '" + name +
+                                         "' (expected office, maze, tunnel, two_floor, three_storey, atrium or ramp)");
                 return *g;
             }
         }  // namespace
@@ -111,6 +113,12 @@ namespace ompl_scope
             box(x0, hy1, x1, y1);    // behind it
             box(x0, hy0, hx0, hy1);  // left of it
             box(hx1, hy0, x1, hy1);  // right of it
+        }
+
+        Opening door(double a, double b, double dw, Rng &rng)
+        {
+            const double c = rng.uniform(a + 0.3 + dw / 2, b - 0.3 - dw / 2);
+            return {c - dw / 2, c + dw / 2, 2.2};
         }
 
         double param(const Params &p, const std::string &key)

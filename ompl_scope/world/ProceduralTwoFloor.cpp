@@ -41,13 +41,6 @@ namespace ompl_scope
                 return Box3{{-hx, -hy, -param(p, "slab")}, {hx, hy, top}};
             }
 
-            /** Door opening of width dw centred uniformly in [a, b] (kept 0.3 m from both ends). */
-            Opening door(double a, double b, double dw, Rng &rng)
-            {
-                double c = rng.uniform(a + 0.3 + dw / 2, b - 0.3 - dw / 2);
-                return {c - dw / 2, c + dw / 2, 2.2};
-            }
-
             /** Partitions of one storey with its floor at z0 and slab underside at z1: a wall along x
                 splits rooms (y < yp, split again by a wall along y) from the stair hall (y > yp). */
             void storey(TriangleMesh &mesh, const Params &p, double z0, double z1, double hallWallMinX, Rng &rng)

@@ -104,7 +104,8 @@ TEST(Problem, EveryShippedProblemBuildsWithAFreeStart)
         EXPECT_FALSE(s.fclModel->sphereCollides(p.start, 0.5)) << "start needs 0.5 m clearance";
         EXPECT_TRUE(p.task_box.contains(p.start));
         double v = reachableFreeVolume(*s.truth, p.task_box, p.start, 0.25);
-        EXPECT_GT(v, 0.2 * p.task_box.volume());
+        // A tunnel network fills a small part of the square it spans (tunnel_large: 8 %).
+        EXPECT_GT(v, (p.scene.generator == "tunnel" ? 0.05 : 0.2) * p.task_box.volume());
         EXPECT_LT(v, p.task_box.volume());
         std::printf("%-16s task box %8.2f m^3, reachable free %8.2f m^3\n", p.name.c_str(), p.task_box.volume(), v);
     }

@@ -12,7 +12,8 @@ using namespace ompl_scope;
 namespace
 {
     const std::string kProblems = OMPL_SCOPE_SOURCE_DIR "/problems";
-    const std::vector<std::string> kGenerators{"office", "maze", "tunnel", "two_floor"};
+    const std::vector<std::string> kGenerators{"office",       "maze",   "tunnel", "two_floor",
+                                               "three_storey", "atrium", "ramp"};
     const Box3 kBig{{-200, -200, -10}, {200, 200, 50}};
 
     bool sameMesh(const TriangleMesh &a, const TriangleMesh &b)
@@ -143,4 +144,28 @@ TEST(Procedural, StaircaseJoinsTheTwoFloors)
     Eigen::Vector3d upStart(-3.0, 1.0, upperFloor + 1.0);
     ASSERT_FALSE(s.fclModel->sphereCollides(upStart, 0.5));
     EXPECT_GT(reachableFreeVolume(*s.truth, lower, upStart, 0.25), 0.3 * floorArea * d.at("storey_height"));
+}
+
+TEST(Procedural, EveryStoreyIsReachable)
+{
+    // The multi-storey families: from the start on the ground floor, each storey's own slice of the
+    // task box (floor top to slab underside) is reachable over a good part of its floor area.
+    for (const std::string g : {"two_floor", "three_storey", "atrium", "ramp"})
+    {
+        SCOPED_TRACE(g);
+        Problem p = loadProblem(kProblems + "/" + g + ".yaml");
+        p.resolution = 0.2;  // a coarser grid keeps the floods fast
+        Scene s = buildScene(p);
+        const auto d = generatorDefaults(g);
+        const double H = d.at("storey_height"), h = H + d.at("slab");
+        const int storeys = d.count("storeys") ? (int)d.at("storeys") : 2;
+        const double floorArea = (p.task_box.max.x() - p.task_box.min.x()) * (p.task_box.max.y() - p.task_box.min.y());
+        for (int k = 0; k < storeys; ++k)
+        {
+            Box3 slice = p.task_box;
+            slice.min.z() = k * h;
+            slice.max.z() = k * h + H;
+            EXPECT_GT(reachableFreeVolume(*s.truth, slice, p.start, 0.25), 0.3 * floorArea * H) << "storey " << k;
+        }
+    }
 }

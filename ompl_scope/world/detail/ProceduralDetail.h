@@ -60,6 +60,10 @@ namespace ompl_scope
         void addSlabWithHole(TriangleMesh &mesh, double x0, double y0, double x1, double y1, double z0, double z1,
                              double hx0, double hy0, double hx1, double hy1);
 
+        /** \brief Door opening of width dw centred uniformly in [a, b] (kept 0.3 m from both ends),
+            2.2 m high. */
+        Opening door(double a, double b, double dw, Rng &rng);
+
         /** \brief Reads a parameter that merge() filled in. */
         double param(const Params &p, const std::string &key);
 
@@ -82,8 +86,8 @@ namespace ompl_scope
             TriangleMesh (*build)(const Params &p, Rng &rng);
         };
 
-        /** \brief Generators defined in ProceduralOffice.cpp, ProceduralMaze.cpp, ProceduralTunnel.cpp
-            and ProceduralTwoFloor.cpp. */
+        /** \brief Generators defined in ProceduralOffice.cpp, ProceduralMaze.cpp, ProceduralTunnel.cpp,
+            ProceduralTwoFloor.cpp and ProceduralStoreys.cpp. */
         const Generator &officeGenerator();
         /** \brief See officeGenerator(). */
         const Generator &mazeGenerator();
@@ -91,5 +95,11 @@ namespace ompl_scope
         const Generator &tunnelGenerator();
         /** \brief See officeGenerator(). */
         const Generator &twoFloorGenerator();
+        /** \brief See officeGenerator(). */
+        const Generator &threeStoreyGenerator();
+        /** \brief See officeGenerator(). */
+        const Generator &atriumGenerator();
+        /** \brief See officeGenerator(). */
+        const Generator &rampGenerator();
     }  // namespace procedural
 }  // namespace ompl_scope
