@@ -1,12 +1,10 @@
+/* ompl_scope: the known-map oracle's flight along its tour, with every planner's guards. */
 #include "ompl_scope/planners/oracle/OraclePlanner.h"
 
-#include "ompl_scope/sensing/DepthCamera.h"
-#include "ompl_scope/tsp/Solver.h"
-#include "ompl_scope/world/Raycast.h"
+#include "ompl_scope/util/Angle.h"
 
 #include <algorithm>
 #include <cmath>
-#include <queue>
 
 namespace ompl_scope
 {
@@ -37,6 +35,12 @@ namespace ompl_scope
         adj_.clear();
         safe_.clear();
         tour_.clear();
+        retry_.clear();
+        retrying_ = false;
+        pred_.clear();
+        predFor_ = (std::size_t)-1;
+        abandoned_ = 0;
+        planned_ = 0;
         next_ = 0;
         stall_ = 0;
         stallTarget_ = (std::size_t)-1;
@@ -49,35 +53,6 @@ namespace ompl_scope
         return g.inside(c) && safe_[g.index(c)] != 0;
     }
 
-    void OraclePlanner::buildSafe(const TruthGrid &truth)
-    {
-        // safe = no occupied cell (and no map edge) within radius_ of the cell centre; the margin
-        // over the vehicle radius covers the distance from a point to its cell centre.
-        const GridGeometry &g = truth.geometry();
-        const int k = (int)std::ceil(radius_ / g.res);
-        std::vector<Cell> offs;
-        for (int dz = -k; dz <= k; ++dz)
-            for (int dy = -k; dy <= k; ++dy)
-                for (int dx = -k; dx <= k; ++dx)
-                    if (g.res * std::sqrt((double)(dx * dx + dy * dy + dz * dz)) <= radius_)
-                        offs.emplace_back(dx, dy, dz);
-        safe_.assign(truth.data().size(), 1);
-        for (std::size_t i = 0; i < safe_.size(); ++i)
-        {
-            const Cell c = g.cellOfIndex(i);
-            if ((c.array() < k).any() || (c.array() >= (g.dims.array() - k)).any())
-                safe_[i] = 0;
-            if (!truth.data()[i])
-                continue;
-            for (const Cell &o : offs)
-            {
-                const Cell n = c + o;
-                if (g.inside(n))
-                    safe_[g.index(n)] = 0;
-            }
-        }
-    }
-
     bool OraclePlanner::truthSegment(const TruthGrid &truth, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
         const double len = (b - a).norm();
@@ -88,208 +63,26 @@ namespace ompl_scope
         return truthFree(truth, b);
     }
 
-    void OraclePlanner::build(const PlanningContext &ctx)
-    {
-        const TruthGrid &truth = *ctx.truth;
-        const Problem &pb = ctx.problem;
-        radius_ = pb.vehicle.radius + margin_;
-        buildSafe(truth);
-        const double h = 0.5 * spacing_;
-        const Box3 &tb = pb.task_box;
-        const Eigen::Vector3d s = pb.start;
-        // Lattice anchored at the start, over the task box: nodes whose sphere is truth-free.
-        Eigen::Vector3i lo, hi;
-        for (int a = 0; a < 3; ++a)
-        {
-            lo[a] = (int)std::ceil((tb.min[a] - s[a]) / h);
-            hi[a] = (int)std::floor((tb.max[a] - s[a]) / h);
-        }
-        const Eigen::Vector3i dim = hi - lo + Eigen::Vector3i::Ones();
-        auto lin = [&](const Eigen::Vector3i &i)
-        { return ((i.z() - lo.z()) * dim.y() + (i.y() - lo.y())) * dim.x() + (i.x() - lo.x()); };
-        std::vector<int> id((std::size_t)dim.prod(), -1);
-        std::vector<Eigen::Vector3i> ijk;
-        for (int z = lo.z(); z <= hi.z(); ++z)
-            for (int y = lo.y(); y <= hi.y(); ++y)
-                for (int x = lo.x(); x <= hi.x(); ++x)
-                {
-                    const Eigen::Vector3d p = s + h * Eigen::Vector3d(x, y, z);
-                    if (!truthFree(truth, p))
-                        continue;
-                    id[lin({x, y, z})] = (int)nodes_.size();
-                    nodes_.push_back(p);
-                    ijk.emplace_back(x, y, z);
-                }
-        adj_.assign(nodes_.size(), {});
-        for (std::size_t n = 0; n < nodes_.size(); ++n)
-            for (int dz = -1; dz <= 1; ++dz)
-                for (int dy = -1; dy <= 1; ++dy)
-                    for (int dx = -1; dx <= 1; ++dx)
-                    {
-                        const Eigen::Vector3i m = ijk[n] + Eigen::Vector3i(dx, dy, dz);
-                        if ((dx == 0 && dy == 0 && dz == 0) || (m.array() < lo.array()).any() ||
-                            (m.array() > hi.array()).any())
-                            continue;
-                        const int j = id[lin(m)];
-                        if (j > (int)n && truthSegment(truth, nodes_[n], nodes_[j]))
-                        {
-                            const double d = (nodes_[j] - nodes_[n]).norm();
-                            adj_[n].emplace_back(j, d);
-                            adj_[j].emplace_back((int)n, d);
-                        }
-                    }
-        const int startNode = id[lin({0, 0, 0})] >= 0 ? id[lin({0, 0, 0})] : nearestNode(ctx, s);
-        if (startNode < 0)
-            return;
-        auto dijkstra = [&](int src, std::vector<double> &dist, std::vector<int> &pred)
-        {
-            dist.assign(nodes_.size(), 1e18);
-            pred.assign(nodes_.size(), -2);
-            using QE = std::pair<double, int>;
-            std::priority_queue<QE, std::vector<QE>, std::greater<QE>> q;
-            dist[src] = 0;
-            pred[src] = -1;
-            q.emplace(0.0, src);
-            while (!q.empty())
-            {
-                const auto [d, u] = q.top();
-                q.pop();
-                if (d > dist[u])
-                    continue;
-                for (const auto &e : adj_[u])
-                    if (d + e.second < dist[e.first])
-                    {
-                        dist[e.first] = d + e.second;
-                        pred[e.first] = u;
-                        q.emplace(dist[e.first], e.first);
-                    }
-            }
-        };
-        std::vector<double> distStart;
-        std::vector<int> predStart;
-        dijkstra(startNode, distStart, predStart);
-
-        // Candidate views: reachable nodes on the coarse (spacing) sub-lattice, yaw_count yaws each.
-        SensorConfig probe = pb.sensor;
-        probe.width = std::min(probe.width, 48);
-        probe.height = std::min(probe.height, 36);
-        probe.noise_sigma = probe.noise_sigma_per_m = probe.dropout = probe.pose_jitter = 0.0;
-        DepthCamera cam(probe, 1);
-        const GridGeometry &g = truth.geometry();
-        const CellBox &tc = ctx.map.taskCells();
-        const Eigen::Vector3i bdim = (tc.max - tc.min) / 2 + Eigen::Vector3i::Ones();
-        struct Cand
-        {
-            int node;
-            double yaw;
-            std::vector<std::uint32_t> blocks;
-        };
-        std::vector<Cand> cands;
-        for (std::size_t n = 0; n < nodes_.size(); ++n)
-        {
-            if (distStart[n] > 1e17 || ijk[n].x() % 2 || ijk[n].y() % 2 || ijk[n].z() % 2)
-                continue;
-            for (int k = 0; k < yaws_; ++k)
-            {
-                Cand c{(int)n, std::remainder(pb.start_yaw + 2.0 * kPi * k / yaws_, 2.0 * kPi), {}};
-                const DepthFrame f = cam.capture(truth, nodes_[n], c.yaw);
-                for (std::size_t r = 0; r < f.ends.size(); ++r)
-                    traverseCells(
-                        g, f.origin, f.ends[r].cast<double>(),
-                        [&](const Cell &cell)
-                        {
-                            if ((cell.array() >= tc.min.array()).all() && (cell.array() <= tc.max.array()).all())
-                            {
-                                const Eigen::Vector3i b = (cell - tc.min) / 2;
-                                c.blocks.push_back((std::uint32_t)((b.z() * bdim.y() + b.y()) * bdim.x() + b.x()));
-                            }
-                            return true;
-                        });
-                std::sort(c.blocks.begin(), c.blocks.end());
-                c.blocks.erase(std::unique(c.blocks.begin(), c.blocks.end()), c.blocks.end());
-                if (!c.blocks.empty())
-                    cands.push_back(std::move(c));
-            }
-        }
-        // Greedy set cover (lazy: a stale gain is an upper bound of the true one).
-        std::vector<char> covered((std::size_t)bdim.prod(), 0), seen((std::size_t)bdim.prod(), 0);
-        std::size_t observable = 0, got = 0;
-        for (const auto &c : cands)
-            for (auto b : c.blocks)
-                if (!seen[b])
-                    seen[b] = 1, ++observable;
-        std::priority_queue<std::pair<std::size_t, int>> q;  // (gain, -index): ties -> lowest index
-        for (std::size_t i = 0; i < cands.size(); ++i)
-            q.emplace(cands[i].blocks.size(), -(int)i);
-        std::vector<int> chosen;
-        std::vector<std::vector<std::uint32_t>> gains;
-        while (!q.empty() && (double)got < coverFraction_ * (double)observable)
-        {
-            const auto [stale, negI] = q.top();
-            q.pop();
-            std::vector<std::uint32_t> fresh;
-            for (auto b : cands[-negI].blocks)
-                if (!covered[b])
-                    fresh.push_back(b);
-            if (!q.empty() && fresh.size() < q.top().first)
-            {
-                q.emplace(fresh.size(), negI);
-                continue;
-            }
-            if ((int)fresh.size() < std::max(1, minGain_))
-                break;
-            for (auto b : fresh)
-                covered[b] = 1;
-            got += fresh.size();
-            chosen.push_back(-negI);
-            gains.push_back(std::move(fresh));
-        }
-        if (chosen.empty())
-            return;
-        // Open TSP path from the start through the chosen views.
-        const int n = (int)chosen.size() + 1;
-        std::vector<std::vector<double>> dist(chosen.size());
-        std::vector<Viewpoint> vps;
-        for (std::size_t i = 0; i < chosen.size(); ++i)
-        {
-            const Cand &c = cands[chosen[i]];
-            Viewpoint v{nodes_[c.node], c.yaw, c.node, gains[i], {}};
-            dijkstra(c.node, dist[i], v.pred);
-            vps.push_back(std::move(v));
-        }
-        const VehicleLimits &lim = pb.vehicle;
-        tsp::CostMatrix costs(n, 0.0);
-        for (int i = 0; i < n; ++i)
-            for (int j = 0; j < n; ++j)
-            {
-                if (i == j || j == 0)
-                    continue;
-                const double d = i == 0 ? distStart[vps[j - 1].node] : dist[i - 1][vps[j - 1].node];
-                const double yi = i == 0 ? pb.start_yaw : vps[i - 1].yaw;
-                costs(i, j) = std::max(d / lim.v_max, yawDiff(yi, vps[j - 1].yaw) / lim.yaw_rate_max);
-            }
-        tsp::SolverOptions opt;
-        opt.timeLimit = 0.0;  // bounded by counts: deterministic
-        const tsp::Tour tour = tsp::solveOpenPath(costs, 0, opt);
-        for (int k : tour.order)
-            if (k != 0)
-                tour_.push_back(std::move(vps[k - 1]));
-    }
-
     int OraclePlanner::nearestNode(const PlanningContext &ctx, const Eigen::Vector3d &p) const
     {
-        int best = -1;
-        double bd = 1e18;
+        // The nearest node joined to p by a truth-free segment; the vehicle may fly closer to a
+        // wall than the lattice's clearance allows, so failing that, the nearest one the known map
+        // lets it reach, failing that the nearest one.
+        std::vector<std::pair<double, int>> near;
         for (std::size_t i = 0; i < nodes_.size(); ++i)
         {
             const double d = (nodes_[i] - p).squaredNorm();
-            if (d < bd && d < 4.0 * spacing_ * spacing_ && truthSegment(*ctx.truth, p, nodes_[i]))
-            {
-                bd = d;
-                best = (int)i;
-            }
+            if (d < 4.0 * spacing_ * spacing_)
+                near.emplace_back(d, (int)i);
         }
-        return best;
+        std::sort(near.begin(), near.end());
+        for (const auto &n : near)
+            if (truthSegment(*ctx.truth, p, nodes_[n.second]))
+                return n.second;
+        for (const auto &n : near)
+            if (ctx.checker.segmentValid(p, nodes_[n.second]))
+                return n.second;
+        return near.empty() ? -1 : near.front().second;
     }
 
     bool OraclePlanner::done(const PlanningContext &ctx, const Viewpoint &v) const
@@ -298,16 +91,17 @@ namespace ompl_scope
             return true;
         // Its blocks are (mostly) known already: nothing left to see from there.
         const CellBox &tc = ctx.map.taskCells();
-        const Eigen::Vector3i bdim = (tc.max - tc.min) / 2 + Eigen::Vector3i::Ones();
+        const int e = blockEdge(ctx);
+        const Eigen::Vector3i bdim = (tc.max - tc.min) / e + Eigen::Vector3i::Ones();
         std::size_t known = 0;
         for (auto b : v.blocks)
         {
-            const Cell c0 = tc.min + 2 * Eigen::Vector3i((int)(b % bdim.x()), (int)((b / bdim.x()) % bdim.y()),
+            const Cell c0 = tc.min + e * Eigen::Vector3i((int)(b % bdim.x()), (int)((b / bdim.x()) % bdim.y()),
                                                          (int)(b / ((std::size_t)bdim.x() * bdim.y())));
             int k = 0, in = 0;
-            for (int dz = 0; dz < 2; ++dz)
-                for (int dy = 0; dy < 2; ++dy)
-                    for (int dx = 0; dx < 2; ++dx)
+            for (int dz = 0; dz < e; ++dz)
+                for (int dy = 0; dy < e; ++dy)
+                    for (int dx = 0; dx < e; ++dx)
                     {
                         const Cell c = c0 + Cell(dx, dy, dz);
                         if ((c.array() > tc.max.array()).any())
@@ -320,6 +114,81 @@ namespace ompl_scope
         return (double)known >= 0.95 * (double)v.blocks.size();
     }
 
+    std::vector<Eigen::Vector3d> OraclePlanner::knownPrefix(const PlanningContext &ctx,
+                                                            const std::vector<Eigen::Vector3d> &path, bool &whole) const
+    {
+        // Longest prefix valid in the known map: the trajectory stage accepts nothing else. The
+        // vehicle may sit a little inside the map's clearance (a wall seen late); the stage lets a
+        // path escape from there within its escape distance (0.3 m), so the check starts beyond.
+        std::vector<Eigen::Vector3d> prefix = {path.front()};
+        Eigen::Vector3d from = path.front();
+        if (path.size() > 1 && !ctx.checker.isValid(from))
+        {
+            const Eigen::Vector3d d = path[1] - from;
+            const double len = d.norm();
+            for (double u = 0.05; len > 1e-9 && u <= std::min(0.3, len) + 1e-9; u += 0.05)
+                if (ctx.checker.isValid(from + d * (u / len)))
+                {
+                    from += d * (u / len);
+                    break;
+                }
+        }
+        whole = true;
+        for (std::size_t i = 1; i < path.size() && whole; ++i)
+        {
+            if (ctx.checker.segmentValid(from, path[i]))
+            {
+                prefix.push_back(path[i]);
+                from = path[i];
+                continue;
+            }
+            whole = false;
+            const Eigen::Vector3d a = from, d = path[i] - a;
+            const int steps = std::max(1, (int)std::ceil(d.norm() / 0.1));
+            Eigen::Vector3d last = a;
+            for (int k = 1; k <= steps; ++k)
+            {
+                const Eigen::Vector3d q = a + d * ((double)k / steps);
+                if (!ctx.checker.segmentValid(a, q))
+                    break;
+                last = q;
+            }
+            if ((last - prefix.back()).norm() > 1e-6)
+                prefix.push_back(last);
+        }
+        return prefix;
+    }
+
+    int OraclePlanner::detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const
+    {
+        // path[0] is the vehicle, path[1..] the lattice nodes from n0 towards the target.
+        constexpr double kHorizon = 4.0;  // path length searched ahead (m)
+        const Eigen::Vector3d pos = path.front();
+        std::vector<int> ahead;
+        double along = 0.0;
+        for (int k = n0; k >= 0 && along <= kHorizon; k = pred_[k])
+        {
+            along += (nodes_[k] - (ahead.empty() ? pos : nodes_[ahead.back()])).norm();
+            ahead.push_back(k);
+        }
+        for (std::size_t i = ahead.size(); i-- > 0;)
+        {
+            const Eigen::Vector3d &q = nodes_[ahead[i]];
+            if ((q - pos).norm() >= 0.5 && ctx.checker.isValid(q) && !ctx.blacklist.contains(q))
+                return ahead[i];
+        }
+        return -1;
+    }
+
+    void OraclePlanner::leave(bool retry)
+    {
+        if (retry && !retrying_)
+            retry_.push_back(tour_[next_]);
+        else
+            ++abandoned_;
+        ++next_;
+    }
+
     PlanResult OraclePlanner::plan(const PlanningContext &ctx)
     {
         if (ctx.truth == nullptr)
@@ -329,75 +198,92 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "oracle_tour");
             build(ctx);
             built_ = true;
+            planned_ = tour_.size();
         }
         ScopedStage st(ctx.timer, "oracle_flight");
         const Eigen::Vector3d pos = ctx.state.position;
-        while (next_ < tour_.size())
+        // Iterations hovering at one spot for one target before it is left: fewer than the
+        // simulator's livelock guard counts, so that the oracle moves on before it has to.
+        constexpr int kStall = 4;
+        for (;;)
         {
+            if (next_ >= tour_.size())
+            {
+                if (retrying_ || retry_.empty())
+                    return PlanResult{};  // NoTarget: the tour is flown
+                tour_ = std::move(retry_);
+                retry_.clear();
+                next_ = 0;
+                retrying_ = true;
+                predFor_ = (std::size_t)-1;
+                continue;
+            }
             const Viewpoint &v = tour_[next_];
+            if (done(ctx, v))
+            {
+                ++next_;
+                continue;
+            }
+            if (ctx.blacklist.contains(v.p))
+            {
+                leave(false);  // the simulator's guards gave up on it
+                continue;
+            }
             // A target the vehicle hovers at without finishing it (a yaw or pose the trajectory
-            // stage cannot reach, blocks no view can clear) is left after a few iterations.
+            // stage cannot reach, a way the known map does not open) is left after a few tries.
             if ((pos - stallAt_).norm() > 0.1 || stallTarget_ != next_)
             {
                 stallAt_ = pos;
                 stallTarget_ = next_;
                 stall_ = 0;
             }
-            if (done(ctx, v) || ++stall_ > 12)
+            if (++stall_ > kStall)
             {
-                ++next_;
+                leave(true);
                 continue;
             }
+            if (predFor_ != next_)
+            {
+                std::vector<double> dist;
+                shortestPaths(v.node, dist, &pred_);
+                predFor_ = next_;
+            }
             const int n0 = nearestNode(ctx, pos);
-            if (n0 < 0 || v.pred[n0] == -2)
+            if (n0 < 0 || pred_[n0] == -2)
             {
                 if (ctx.remaining_s > 0.0)
                     return PlanResult::keep();
-                ++next_;  // unreachable from here: leave it
+                leave(true);  // unreachable from here
                 continue;
             }
             std::vector<Eigen::Vector3d> path = {pos};
-            for (int k = n0; k >= 0; k = v.pred[k])
+            for (int k = n0; k >= 0; k = pred_[k])
                 path.push_back(nodes_[k]);
-            // Longest prefix valid in the known map: the trajectory stage accepts nothing else.
-            std::vector<Eigen::Vector3d> prefix = {pos};
-            bool whole = true;
-            for (std::size_t i = 1; i < path.size() && whole; ++i)
-            {
-                if (ctx.checker.segmentValid(prefix.back(), path[i]))
-                {
-                    prefix.push_back(path[i]);
-                    continue;
-                }
-                whole = false;
-                const Eigen::Vector3d a = prefix.back(), d = path[i] - a;
-                const int steps = std::max(1, (int)std::ceil(d.norm() / 0.1));
-                Eigen::Vector3d last = a;
-                for (int k = 1; k <= steps; ++k)
-                {
-                    const Eigen::Vector3d q = a + d * ((double)k / steps);
-                    if (!ctx.checker.segmentValid(a, q))
-                        break;
-                    last = q;
-                }
-                if ((last - a).norm() > 1e-6)
-                    prefix.push_back(last);
-            }
+            bool whole = false;
+            std::vector<Eigen::Vector3d> prefix = knownPrefix(ctx, path, whole);
             if (whole)
             {
                 PlanResult r = PlanResult::makeGoal(v.p, v.yaw, (int)next_);
-                r.path = prefix;
+                r.path = std::move(prefix);
                 return r;
             }
             // Face along the path so that the camera clears the way ahead.
             const Eigen::Vector3d dir = path[std::min(prefix.size(), path.size() - 1)] - prefix.back();
-            const double yaw = dir.head<2>().norm() > 1e-6 ? std::atan2(dir.y(), dir.x()) : v.yaw;
-            if ((prefix.back() - pos).norm() < 0.3 && ctx.remaining_s > 0.0)
-                return PlanResult::keep();
+            const double yaw = dir.head<2>().norm() > 1e-6 ? wrapYaw(std::atan2(dir.y(), dir.x())) : v.yaw;
+            if ((prefix.back() - pos).norm() < 0.3)
+            {
+                if (ctx.remaining_s > 0.0)
+                    return PlanResult::keep();
+                // No straight way on along the truth path (the vehicle sits in the clearance of a
+                // wall seen late, or the path turns through space the map does not know yet): let
+                // the trajectory stage search the known map to the farthest node ahead it accepts.
+                const int k = detourNode(ctx, path, n0);
+                if (k >= 0)
+                    return PlanResult::makeGoal(nodes_[k], yaw, (int)next_);
+            }
             PlanResult r = PlanResult::makeGoal(prefix.back(), yaw, (int)next_);
-            r.path = prefix;
+            r.path = std::move(prefix);
             return r;
         }
-        return PlanResult{};  // NoTarget: the tour is flown
     }
 }  // namespace ompl_scope

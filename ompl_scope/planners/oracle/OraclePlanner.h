@@ -9,15 +9,24 @@
 namespace ompl_scope
 {
     /** \brief A planner that is given the true map (PlanningContext::truth). On its first
-        iteration it lays a lattice over the task box's truth-free space reachable from the start,
-        casts a coarse copy of the depth camera from every lattice viewpoint and yaw, picks
-        viewpoints by greedy set cover of the task box's observable voxels (in blocks of 2^3
-        voxels) up to cover_fraction, and orders them by an open TSP path from the start (costs:
-        max(lattice distance / v_max, yaw change / yaw rate)). It then flies the tour with the
-        same trajectory stage and limits as every planner: each iteration sends the longest prefix
-        of the truth path to the next viewpoint that is valid in the known map (the trajectory
-        stage only accepts known free space), facing along the path. A viewpoint is done when it
-        is reached or its blocks are known. Deterministic; a heuristic reference, not a bound. */
+        iteration it builds a tour in five steps: (1) the truth cells with the vehicle's clearance;
+        (2) a lattice over the task box's clearance space, 26-connected by truth-free segments;
+        (3) candidate views: a coarse copy of the depth camera cast from every reachable lattice
+        viewpoint and yaw, recording the task box's blocks (2^3 voxels, 4^3 in large task boxes)
+        each view sees; (4) greedy set cover of the observable blocks up to cover_fraction;
+        (5) an open TSP path from the start through the chosen views (costs: max(lattice distance
+        / v_max, yaw change / yaw rate)). It then flies the tour with the same trajectory stage and
+        limits as every planner: each iteration sends the longest prefix of the truth path to the
+        next viewpoint that is valid in the known map (the trajectory stage only accepts known free
+        space), facing along the path. A viewpoint is done when it is reached or its blocks are
+        known. Like every planner it skips what the simulator's blacklist holds (goals the
+        trajectory stage failed, places the livelock guard marked) and leaves a viewpoint it cannot
+        get nearer to; such viewpoints are tried once more after the tour. Deterministic; a
+        heuristic reference, not a bound.
+
+        @par External documentation
+        The greedy set cover is the classic ln(n)-approximation: V. Chvatal, A greedy heuristic for
+        the set-covering problem, Mathematics of Operations Research 4(3):233-235, 1979. */
     class OraclePlanner : public ExplorationPlanner
     {
     public:
@@ -48,8 +57,10 @@ namespace ompl_scope
         void setMargin(double m) { margin_ = m; }
         /** \brief Extra clearance over the vehicle radius on the truth (m). */
         double getMargin() const { return margin_; }
-        /** \brief Viewpoints of the tour, in order (after the first iteration). */
-        std::size_t tourSize() const { return tour_.size(); }
+        /** \brief Viewpoints of the tour as planned (after the first iteration). */
+        std::size_t tourSize() const { return planned_; }
+        /** \brief Viewpoints left because they could not be reached (after a run). */
+        std::size_t abandonedCount() const { return abandoned_; }
 
     private:
         struct Viewpoint
@@ -58,14 +69,40 @@ namespace ompl_scope
             double yaw;
             int node;
             std::vector<std::uint32_t> blocks;  // blocks it was chosen for
-            std::vector<int> pred;              // shortest-path tree towards it over the lattice
         };
+        struct Candidate
+        {
+            int node;
+            double yaw;
+            std::size_t gain;  // blocks it sees
+        };
+        struct Lattice
+        {
+            Eigen::Vector3i lo, dim;
+            std::vector<int> id;               // lattice index -> node (-1: not free)
+            std::vector<Eigen::Vector3i> ijk;  // node -> lattice coordinates
+        };
+
+        // Tour construction (OracleTour.cpp), in the order build() runs them.
         void build(const PlanningContext &ctx);
         void buildSafe(const TruthGrid &truth);
+        Lattice buildLattice(const PlanningContext &ctx);
+        std::vector<Candidate> candidateViews(const PlanningContext &ctx, const Lattice &lat,
+                                              const std::vector<double> &distStart) const;
+        std::vector<Viewpoint> coverBlocks(const PlanningContext &ctx, const std::vector<Candidate> &cands) const;
+        void orderTour(const PlanningContext &ctx, std::vector<Viewpoint> vps, const std::vector<double> &distStart);
+        void shortestPaths(int src, std::vector<double> &dist, std::vector<int> *pred) const;
+        int blockEdge(const PlanningContext &ctx) const;
+
+        // Flight (OraclePlanner.cpp).
         bool truthFree(const TruthGrid &truth, const Eigen::Vector3d &p) const;
         bool truthSegment(const TruthGrid &truth, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         bool done(const PlanningContext &ctx, const Viewpoint &v) const;
         int nearestNode(const PlanningContext &ctx, const Eigen::Vector3d &p) const;
+        std::vector<Eigen::Vector3d> knownPrefix(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path,
+                                                 bool &whole) const;
+        int detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const;
+        void leave(bool retry);
 
         double spacing_{1.0};
         int yaws_{4};
@@ -76,11 +113,17 @@ namespace ompl_scope
         bool built_{false};
         std::vector<std::uint8_t> safe_;  // truth cells whose centre has radius_ clearance
         std::vector<Eigen::Vector3d> nodes_;
-        std::vector<std::vector<std::pair<int, double>>> adj_;
+        std::vector<std::vector<std::pair<int, float>>> adj_;
         std::vector<Viewpoint> tour_;
+        std::vector<Viewpoint> retry_;  // left unreached, tried once more after the tour
+        bool retrying_{false};
         std::size_t next_{0};
+        std::vector<int> pred_;  // shortest-path tree towards tour_[predFor_]
+        std::size_t predFor_{(std::size_t)-1};
         Eigen::Vector3d stallAt_{0, 0, 0};
         std::size_t stallTarget_{(std::size_t)-1};
         int stall_{0};
+        std::size_t abandoned_{0};
+        std::size_t planned_{0};
     };
 }  // namespace ompl_scope
