@@ -180,6 +180,29 @@ namespace ompl_scope
         return -1;
     }
 
+    int OraclePlanner::lookoutNode(const PlanningContext &ctx, const Eigen::Vector3d &b) const
+    {
+        // The nearest known-valid node within 4 m of the vehicle from which b lies at least 1 m
+        // away horizontally and 10 degrees inside the vertical field of view.
+        const Eigen::Vector3d pos = ctx.state.position;
+        const double slope = std::tan((0.5 * ctx.problem.sensor.vfov_deg - 10.0) * M_PI / 180.0);
+        int best = -1;
+        double bd = 16.0;
+        for (std::size_t i = 0; i < nodes_.size(); ++i)
+        {
+            const Eigen::Vector3d &q = nodes_[i];
+            const double d = (q - pos).squaredNorm(), hz = (b - q).head<2>().norm();
+            if (d >= bd || d < 0.25 || hz < 1.0 || std::abs(b.z() - q.z()) > slope * hz)
+                continue;
+            if (ctx.checker.isValid(q) && !ctx.blacklist.contains(q))
+            {
+                bd = d;
+                best = (int)i;
+            }
+        }
+        return best;
+    }
+
     void OraclePlanner::leave(bool retry)
     {
         if (retry && !retrying_)
@@ -280,6 +303,15 @@ namespace ompl_scope
                 const int k = detourNode(ctx, path, n0);
                 if (k >= 0)
                     return PlanResult::makeGoal(nodes_[k], yaw, (int)next_);
+                // Nothing ahead is known (the path climbs, through a stairwell or a void, into space
+                // above the camera's field of view): back off to where the camera sees it.
+                const Eigen::Vector3d &b = path[std::min(prefix.size(), path.size() - 1)];
+                const int l = lookoutNode(ctx, b);
+                if (l >= 0)
+                {
+                    const Eigen::Vector3d d = b - nodes_[l];
+                    return PlanResult::makeGoal(nodes_[l], wrapYaw(std::atan2(d.y(), d.x())), (int)next_);
+                }
             }
             PlanResult r = PlanResult::makeGoal(prefix.back(), yaw, (int)next_);
             r.path = std::move(prefix);

@@ -21,7 +21,10 @@ namespace ompl_scope
         space), facing along the path. A viewpoint is done when it is reached or its blocks are
         known. Like every planner it skips what the simulator's blacklist holds (goals the
         trajectory stage failed, places the livelock guard marked) and leaves a viewpoint it cannot
-        get nearer to; such viewpoints are tried once more after the tour. Deterministic; a
+        get nearer to; such viewpoints are tried once more after the tour. Where no known free way
+        leads on (a climb into space above the camera's field of view), it asks the trajectory stage
+        for a search to the farthest known-valid node ahead, or backs off to a node from which the
+        camera sees the blocked way. Deterministic; a
         heuristic reference, not a bound.
 
         @par External documentation
@@ -102,6 +105,7 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> knownPrefix(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path,
                                                  bool &whole) const;
         int detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const;
+        int lookoutNode(const PlanningContext &ctx, const Eigen::Vector3d &b) const;
         void leave(bool retry);
 
         double spacing_{1.0};
