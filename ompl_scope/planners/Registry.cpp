@@ -5,6 +5,7 @@
 #include "ompl_scope/planners/fuel/FuelPlanner.h"
 #include "ompl_scope/planners/nearest_frontier/NearestFrontierPlanner.h"
 #include "ompl_scope/planners/oracle/OraclePlanner.h"
+#include "ompl_scope/planners/racer/RacerPlanner.h"
 #include "ompl_scope/planners/scope/ScopePlanner.h"
 #include "ompl_scope/util/Error.h"
 
@@ -16,6 +17,7 @@ namespace ompl_scope
         r.add("scope", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<ScopePlanner>(si); });
         r.add("falcon", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FalconPlanner>(si); });
         r.add("fuel", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FuelPlanner>(si); });
+        r.add("racer", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<RacerPlanner>(si); });
         r.add("faep", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<FaepPlanner>(si); });
         r.add("oracle", [](const ompl::base::SpaceInformationPtr &si) { return std::make_shared<OraclePlanner>(si); });
         r.add("nearest_frontier",

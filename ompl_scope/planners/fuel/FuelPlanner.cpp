@@ -1,6 +1,7 @@
 #include "ompl_scope/planners/fuel/FuelPlanner.h"
 
 #include "ompl_scope/planners/FrontierCost.h"
+#include "ompl_scope/planners/fuel/FuelRefine.h"
 #include "ompl_scope/tsp/Solver.h"
 #include "ompl_scope/util/AtomicFile.h"
 
@@ -186,85 +187,15 @@ namespace ompl_scope
     FuelPlanner::Refined FuelPlanner::refine(const PlanningContext &ctx, FuelPathCost &cost,
                                              const std::vector<int> &tour)
     {
-        const VehicleState &s = ctx.state;
         const auto &E = fis_.entries();
-        Refined out;
-        // The first tour clusters: at most refined_num, stopping after one beyond refined_radius.
+        std::vector<const std::vector<Viewpoint> *> views;
         for (int k : tour)
-        {
-            if ((int)out.slots.size() >= refinedNum_)
-                break;
-            out.slots.push_back((std::size_t)k);
-            if ((E[k].views.front().position - s.position).norm() > refinedRadius_ && out.slots.size() >= 2)
-                break;
-        }
-        // Layers: top viewpoints (gain > max_decay * best, far enough) of each cluster; the last
-        // layer is only its top viewpoint (FUEL), unless it is the only one.
-        std::vector<std::vector<const Viewpoint *>> layers;
-        for (std::size_t l = 0; l < out.slots.size(); ++l)
-        {
-            const auto &views = E[out.slots[l]].views;
-            std::vector<const Viewpoint *> L;
-            if (l + 1 == out.slots.size() && l > 0)
-                L.push_back(&views.front());
-            else
-            {
-                const double thresh = views.front().gain * maxDecay_;
-                for (int pass = 0; pass < 2 && L.empty(); ++pass)
-                    for (const auto &v : views)
-                    {
-                        if ((int)L.size() >= topViewNum_ || v.gain <= thresh)
-                            break;
-                        if (pass == 0 && (v.position - s.position).norm() < minDist_)
-                            continue;
-                        L.push_back(&v);
-                    }
-                if (L.empty())
-                    L.push_back(&views.front());
-            }
-            layers.push_back(std::move(L));
-        }
-        // Dijkstra on the layered DAG is a layer-by-layer relaxation.
-        const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
-        std::vector<std::vector<double>> dist(layers.size());
-        std::vector<std::vector<int>> from(layers.size());
-        for (std::size_t l = 0; l < layers.size(); ++l)
-        {
-            dist[l].assign(layers[l].size(), std::numeric_limits<double>::infinity());
-            from[l].assign(layers[l].size(), -1);
-            for (std::size_t j = 0; j < layers[l].size(); ++j)
-            {
-                const Viewpoint &b = *layers[l][j];
-                if (l == 0)
-                {
-                    dist[0][j] = cost.full(s.position, s.velocity, s.yaw, b.position, b.yaw);
-                    continue;
-                }
-                for (std::size_t i = 0; i < layers[l - 1].size(); ++i)
-                {
-                    const Viewpoint &a = *layers[l - 1][i];
-                    // Exact pruning: the straight-line cost bounds the path cost from below.
-                    const double lb = FuelPathCost::cost((b.position - a.position).norm(), a.position, zero, a.yaw,
-                                                         b.position, b.yaw, params_);
-                    if (dist[l - 1][i] + lb >= dist[l][j])
-                        continue;
-                    const double d = dist[l - 1][i] + cost.full(a.position, zero, a.yaw, b.position, b.yaw);
-                    if (d < dist[l][j])
-                    {
-                        dist[l][j] = d;
-                        from[l][j] = (int)i;
-                    }
-                }
-            }
-        }
-        std::size_t last = layers.size() - 1;
-        int j = (int)(std::min_element(dist[last].begin(), dist[last].end()) - dist[last].begin());
-        out.views.assign(layers.size(), Viewpoint());
-        for (int l = (int)last; l >= 0; --l)
-        {
-            out.views[l] = *layers[l][j];
-            j = from[l][j];
-        }
+            views.push_back(&E[k].views);
+        const FuelRefined fr = fuelRefine(ctx.state, cost, views, refineConfig());
+        Refined out;
+        for (std::size_t l = 0; l < fr.count; ++l)
+            out.slots.push_back((std::size_t)tour[l]);
+        out.views = fr.views;
         return out;
     }
 

@@ -3,6 +3,7 @@
 
 #include "ompl_scope/planners/ExplorationPlanner.h"
 #include "ompl_scope/planners/fuel/FuelFrontierInfo.h"
+#include "ompl_scope/planners/fuel/FuelRefine.h"
 
 #include <string>
 #include <vector>
@@ -113,6 +114,12 @@ namespace ompl_scope
         Eigen::Vector3d lastGoal_{0, 0, 0};
         /** \brief Simulated time of the last full replan. */
         double lastReplan_{-1e9};
+
+        /** \brief The refinement settings from the declared parameters. */
+        FuelRefineConfig refineConfig() const
+        {
+            return FuelRefineConfig{refinedNum_, refinedRadius_, topViewNum_, maxDecay_, minDist_};
+        }
 
     private:
         Refined refine(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &tour);

@@ -1,0 +1,410 @@
+#include "ompl_scope/planners/racer/RacerPlanner.h"
+
+#include "ompl_scope/planners/FrontierCost.h"
+#include "ompl_scope/tsp/Solver.h"
+#include "ompl_scope/util/AtomicFile.h"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace ompl_scope
+{
+    namespace
+    {
+        bool contains(const std::vector<int> &v, int x)
+        {
+            return std::find(v.begin(), v.end(), x) != v.end();
+        }
+
+        /** Shifts the entries of m that sel picks (i != j) by -min when that is negative. */
+        template <typename Sel>
+        void shiftNonNegative(tsp::CostMatrix &m, Sel sel)
+        {
+            double lo = 0.0;
+            for (int i = 0; i < m.size(); ++i)
+                for (int j = 0; j < m.size(); ++j)
+                    if (i != j && sel(i, j))
+                        lo = std::min(lo, m(i, j));
+            for (int i = 0; i < m.size() && lo < 0; ++i)
+                for (int j = 0; j < m.size(); ++j)
+                    if (i != j && sel(i, j))
+                        m(i, j) -= lo;
+        }
+    }  // namespace
+
+    tsp::CostMatrix racerGridCosts(
+        const RacerGrid &grid, const std::vector<int> &cells, const Eigen::Vector3d &from,
+        const std::vector<int> &first, const std::vector<int> &second, const RacerTourCosts &c,
+        const std::function<double(const Eigen::Vector3d &, const Eigen::Vector3d &)> &length)
+    {
+        const int n = (int)cells.size();
+        const auto &G = grid.cells();
+        tsp::CostMatrix m(n + 1, 0.0);
+        for (int i = 0; i < n; ++i)
+        {
+            const Eigen::Vector3d &p = G[cells[i]].center;
+            const double d = (p - from).norm();
+            double cost = 1.5 * d + c.penalty;
+            if (d < c.near)
+            {
+                const double L = length(from, p);
+                cost = L >= 0.0 ? L : d + c.penalty;
+            }
+            if (contains(first, cells[i]))
+                cost += c.consistency;
+            m(0, i + 1) = cost;
+        }
+        for (int i = 0; i < n; ++i)
+            for (int j = i + 1; j < n; ++j)
+            {
+                const int a = cells[i], b = cells[j];
+                const double d = (G[a].center - G[b].center).norm();
+                double cost = 1.5 * d + c.penalty;
+                if (grid.neighbours(a, b))
+                {
+                    const double L = length(G[a].center, G[b].center);
+                    cost = L >= 0.0 ? L : d + c.penalty;
+                    if (grid.siblings(a, b))
+                        cost += c.consistency;
+                    if ((contains(first, a) && contains(second, b)) || (contains(first, b) && contains(second, a)))
+                        cost += c.consistency;
+                }
+                m(i + 1, j + 1) = m(j + 1, i + 1) = cost;
+            }
+        shiftNonNegative(m, [](int i, int j) { return i == 0 && j > 0; });
+        shiftNonNegative(m, [](int i, int j) { return i > 0 && j > 0; });
+        return m;
+    }
+
+    void racerConsistentCells(const RacerGrid &grid, const std::vector<int> &last, const std::vector<int> &cur,
+                              std::vector<int> &first, std::vector<int> &second)
+    {
+        first.clear();
+        second.clear();
+        if (last.empty())
+            return;
+        const auto &G = grid.cells();
+        const int one = G[last[0]].parent;
+        int two = -1;
+        for (std::size_t i = 1; i < last.size() && two < 0; ++i)
+            if (G[last[i]].parent != one)
+                two = G[last[i]].parent;
+        // The cells of cur that are the level-1 cell l or lie in it.
+        auto cellsOf = [&](int l)
+        {
+            std::vector<int> out;
+            if (contains(cur, l))
+                return std::vector<int>{l};
+            for (int id : cur)
+                if (G[id].level == 2 && G[id].parent == l)
+                    out.push_back(id);
+            return out;
+        };
+        first = cellsOf(one);
+        if (two < 0)
+            return;
+        (first.empty() ? first : second) = cellsOf(two);
+    }
+
+    RacerPlanner::RacerPlanner(const ompl::base::SpaceInformationPtr &si) : ExplorationPlanner(si, "racer")
+    {
+        // RACER's FSM (thresh_replan1..3): replan 0.2 s before the end, when a cluster is covered
+        // (checked from 0.2 s after a replan) or every 1.5 s.
+        replanPeriod_ = 0.2;
+        replanBeforeEnd_ = 0.2;
+        refine_.min_dist = 0.5;
+        params_.astar_step = 0.3;
+        using P = RacerPlanner;
+        declareParam<double>("grid_size", this, &P::setGridSize, &P::getGridSize, "1.0:0.5:20.0");
+        declareParam<int>("min_free", this, &P::setMinFree, &P::getMinFree, "0:100:1000000");
+        declareParam<int>("min_unknown", this, &P::setMinUnknown, &P::getMinUnknown, "0:100:1000000");
+        declareParam<double>("consistent_cost", this, &P::setConsistentCost, &P::getConsistentCost, "-50.0:0.5:50.0");
+        declareParam<double>("consistent_cost2", this, &P::setStraightPenalty, &P::getStraightPenalty, "0.0:0.5:50.0");
+        declareParam<double>("near_radius", this, &P::setNearRadius, &P::getNearRadius, "0.0:0.5:50.0");
+        declareParam<double>("w_dir", this, &P::setDirectionWeight, &P::getDirectionWeight, "0.0:0.1:10.0");
+        declareParam<double>("min_candidate_dist", this, &P::setMinCandidateDistance, &P::getMinCandidateDistance,
+                             "0.0:0.05:3.0");
+        declareParam<int>("refined_num", this, &P::setRefinedNum, &P::getRefinedNum, "1:1:20");
+        declareParam<double>("refined_radius", this, &P::setRefinedRadius, &P::getRefinedRadius, "0.0:0.5:30.0");
+        declareParam<int>("top_view_num", this, &P::setTopViewNum, &P::getTopViewNum, "1:1:50");
+        declareParam<double>("max_decay", this, &P::setMaxDecay, &P::getMaxDecay, "0.0:0.05:1.0");
+        declareParam<double>("periodic_replan", this, &P::setPeriodicReplan, &P::getPeriodicReplan, "0.1:0.1:10.0");
+        declareParam<double>("covered_fraction", this, &P::setCoveredFraction, &P::getCoveredFraction, "0.0:0.05:1.0");
+        declareParam<double>("astar_step", this, &P::setAstarStep, &P::getAstarStep, "0.1:0.1:1.0");
+        declareParam<int>("astar_expansions", this, &P::setAstarExpansions, &P::getAstarExpansions, "10:10:1000000");
+        declareParam<double>("astar_weight", this, &P::setAstarWeight, &P::getAstarWeight, "1.0:1.0:100000.0");
+        declareParam<double>("cost_yaw_rate", this, &P::setCostYawRate, &P::getCostYawRate, "0.0:0.05:6.3");
+    }
+
+    RacerPlanner::~RacerPlanner() = default;
+
+    void RacerPlanner::resetExploration()
+    {
+        grid_.reset();
+        fis_.reset();
+        gridTour_.clear();
+        target_ = -1;
+        lastReplan_ = -1e9;
+        log_.clear();
+    }
+
+    /** Counters and choices of one full replan (racer_iterations.csv). */
+    struct RacerPlanner::Record
+    {
+        int clusters{0}, relevant{0}, level2{0}, tourLength{0}, first{-1}, inFirst{0}, mode{-1};
+        std::size_t astar{0};
+    };
+
+    PlanResult RacerPlanner::plan(const PlanningContext &ctx)
+    {
+        bool due;
+        {
+            ScopedStage st(ctx.timer, "trigger");
+            due = replanDue(ctx);
+        }
+        // The hgrid follows every change set, replan or not.
+        {
+            ScopedStage st(ctx.timer, "hgrid");
+            if (!grid_)
+                grid_ = std::make_unique<RacerGrid>(ctx.map, gridCfg_);
+            else
+                grid_->update(ctx.changes.changed);
+        }
+        return due ? replan(ctx) : PlanResult::keep();
+    }
+
+    bool RacerPlanner::replanDue(const PlanningContext &ctx) const
+    {
+        if (target_ < 0 || ctx.remaining_s < getReplanBeforeEnd() || ctx.blacklist.contains(lastGoal_) ||
+            ctx.state.time - lastReplan_ >= periodic_)
+            return true;
+        return fis_.anyCovered(ctx.frontier, ctx.changes.box, coveredFraction_);
+    }
+
+    double RacerPlanner::endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+    {
+        // RACER's grid legs: the path length, or the distance plus consistent_cost2 without a path.
+        const double L = cost.length(a, b);
+        return L < params_.unreachable ? L : (b - a).norm() + tourCosts_.penalty;
+    }
+
+    PlanResult RacerPlanner::replan(const PlanningContext &ctx)
+    {
+        const VehicleState &s = ctx.state;
+        params_.v_max = ctx.problem.vehicle.v_max;
+        params_.yaw_rate = costYawRate_ > 0 ? costYawRate_ : ctx.problem.vehicle.yaw_rate_max;
+        FuelPathCost cost(ctx.checker, params_);
+        lastReplan_ = s.time;
+        target_ = -1;
+        Record rec;
+        {
+            ScopedStage st(ctx.timer, "viewpoints");
+            fis_.syncEntries(ctx.frontier, ctx.blacklist);
+            std::vector<std::pair<int, Eigen::Vector3d>> means;
+            for (const auto &e : fis_.entries())
+                means.emplace_back(e.id, e.mean);
+            grid_->setFrontiers(means);
+        }
+        const auto &E = fis_.entries();
+        rec.clusters = (int)E.size();
+        if (E.empty())
+            return PlanResult{};  // RACER's FINISH: no coverable frontier
+        {
+            ScopedStage st(ctx.timer, "cost_matrix");
+            fis_.updateCosts(cost);
+        }
+        const std::vector<int> tour = gridTour(ctx, cost, rec);
+        gridTour_ = tour;
+
+        // The clusters of the first cell (of its level-2 siblings on the tour when it is a quarter)
+        // and the centre of the next level-1 cell the tour enters.
+        const auto &G = grid_->cells();
+        std::vector<int> ids, slots;
+        Eigen::Vector3d next;
+        bool haveNext = false;
+        if (!tour.empty())
+        {
+            const int one = G[tour[0]].parent;
+            for (int id : tour)
+                if (id == tour[0] || (G[tour[0]].level == 2 && grid_->siblings(id, tour[0])))
+                    ids.insert(ids.end(), G[id].frontiers.begin(), G[id].frontiers.end());
+            for (std::size_t i = 1; i < tour.size() && !haveNext; ++i)
+                if (G[tour[i]].parent != one)
+                {
+                    next = G[tour[i]].center;
+                    haveNext = true;
+                }
+            rec.first = tour[0];
+        }
+        for (std::size_t k = 0; k < E.size(); ++k)
+            if (contains(ids, E[k].id))
+                slots.push_back((int)k);
+        rec.inFirst = (int)slots.size();
+        const PlanResult r = choose(ctx, cost, slots, haveNext ? &next : nullptr, rec);
+        rec.astar = cost.searches();
+
+        char line[320];
+        const auto &stg = ctx.timer.stages();
+        auto ms = [&](const char *k)
+        {
+            auto it = stg.find(k);
+            return it == stg.end() ? 0.0 : it->second;
+        };
+        std::snprintf(line, sizeof line, "%.3f,%d,%d,%d,%d,%d,%d,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f",
+                      s.time, rec.clusters, rec.relevant, rec.level2, rec.tourLength, rec.first, rec.inFirst, rec.mode,
+                      rec.astar, ms("trigger"), ms("hgrid"), ms("viewpoints"), ms("grid_cost"), ms("grid_tsp"),
+                      ms("cost_matrix"), ms("tsp"), ms("refine"));
+        log_.emplace_back(line);
+        return r;
+    }
+
+    std::vector<int> RacerPlanner::gridTour(const PlanningContext &ctx, FuelPathCost &cost, Record &rec)
+    {
+        const std::vector<int> cells = grid_->relevantCells();
+        for (const auto &c : grid_->cells())
+            rec.level2 += c.active && c.level == 2 ? 1 : 0;
+        rec.relevant = (int)cells.size();
+        if (cells.empty())
+            return {};
+        tsp::CostMatrix m;
+        {
+            ScopedStage st(ctx.timer, "grid_cost");
+            std::vector<int> first, second;
+            racerConsistentCells(*grid_, gridTour_, cells, first, second);
+            // A* only between known-free ends: a search to an unknown or blocked centre fails anyway.
+            const auto length = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+            {
+                if (!ctx.checker.isFreeInGrid(a) || !ctx.checker.isFreeInGrid(b))
+                    return -1.0;
+                const double L = cost.length(a, b);
+                return L < params_.unreachable ? L : -1.0;
+            };
+            m = racerGridCosts(*grid_, cells, ctx.state.position, first, second, tourCosts_, length);
+        }
+        std::vector<int> tour;
+        {
+            ScopedStage st(ctx.timer, "grid_tsp");
+            const tsp::Tour t = tsp::solveOpenPath(m, 0);
+            for (std::size_t k = 1; k < t.order.size(); ++k)
+                tour.push_back(cells[t.order[k] - 1]);
+        }
+        rec.tourLength = (int)tour.size();
+        return tour;
+    }
+
+    std::vector<int> RacerPlanner::frontierTour(const PlanningContext &ctx, FuelPathCost &cost,
+                                                const std::vector<int> &slots, const Eigen::Vector3d *next)
+    {
+        const VehicleState &s = ctx.state;
+        const auto &E = fis_.entries();
+        const int k = (int)slots.size(), n = k + 1 + (next ? 1 : 0);
+        tsp::CostMatrix m(n, 0.0);
+        {
+            ScopedStage st(ctx.timer, "cost_matrix");
+            for (int i = 0; i < k; ++i)
+            {
+                // FUEL's row 0: to the top viewpoint at least min_candidate_dist away.
+                const Viewpoint *v = &E[slots[i]].views.front();
+                for (const auto &w : E[slots[i]].views)
+                    if ((w.position - s.position).norm() >= refine_.min_dist)
+                    {
+                        v = &w;
+                        break;
+                    }
+                m(0, i + 1) = cost.full(s.position, s.velocity, s.yaw, v->position, v->yaw);
+                for (int j = 0; j < k; ++j)
+                    if (i != j)
+                        m(i + 1, j + 1) = fis_.cost(slots[i], slots[j]);
+            }
+            if (next)
+            {
+                // The tour ends at the next cell: only the end returns to the start for free.
+                const double big = 1e4;
+                for (int i = 1; i <= k; ++i)
+                {
+                    m(i, 0) = big;
+                    m(i, n - 1) = endCost(cost, E[slots[i - 1]].views.front().position, *next) / params_.v_max;
+                    m(n - 1, i) = big;
+                }
+                m(0, n - 1) = big;
+                m(n - 1, 0) = 0.0;
+            }
+        }
+        std::vector<int> order;
+        {
+            ScopedStage st(ctx.timer, "tsp");
+            const tsp::Tour t = next ? tsp::solveTour(m) : tsp::solveOpenPath(m, 0);
+            for (int node : t.order)
+                if (node > 0 && node <= k)
+                    order.push_back(slots[node - 1]);
+        }
+        return order;
+    }
+
+    PlanResult RacerPlanner::choose(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &slots,
+                                    const Eigen::Vector3d *next, Record &rec)
+    {
+        const VehicleState &s = ctx.state;
+        const auto &E = fis_.entries();
+        if (slots.empty())
+        {
+            // The first cell holds no frontier (relevant for its unknown voxels): the cluster
+            // closest to its centre, at its top viewpoint (RACER).
+            ScopedStage st(ctx.timer, "refine");
+            rec.mode = 0;
+            const Eigen::Vector3d c = rec.first >= 0 ? grid_->cells()[rec.first].center : s.position;
+            std::size_t best = 0;
+            double bestCost = 1e18;
+            for (std::size_t k = 0; k < E.size(); ++k)
+            {
+                const double d = endCost(cost, c, E[k].mean);
+                if (d < bestCost)
+                {
+                    bestCost = d;
+                    best = k;
+                }
+            }
+            return goal(ctx, cost, best, E[best].views.front());
+        }
+        std::vector<int> order = slots;
+        if (slots.size() >= 2)
+            order = frontierTour(ctx, cost, slots, next);
+        ScopedStage st(ctx.timer, "refine");
+        std::vector<const std::vector<Viewpoint> *> views;
+        for (int k : order)
+            views.push_back(&E[k].views);
+        // One cluster: its best viewpoint counting the leg on to the next cell (RACER); more:
+        // FUEL's refinement over the frontier tour, which already ends towards the next cell.
+        rec.mode = slots.size() == 1 ? 1 : 2;
+        FuelRefineEnd end;
+        if (slots.size() == 1 && next)
+            end = [&](const Viewpoint &v) { return endCost(cost, v.position, *next) / params_.v_max; };
+        const FuelRefined fr = fuelRefine(s, cost, views, refine_, end);
+        return goal(ctx, cost, (std::size_t)order.front(), fr.views.front());
+    }
+
+    PlanResult RacerPlanner::goal(const PlanningContext &ctx, FuelPathCost &cost, std::size_t slot, const Viewpoint &vp)
+    {
+        target_ = fis_.entries()[slot].id;
+        PlanResult r = PlanResult::makeGoal(vp.position, vp.yaw, target_);
+        Waypoints path;
+        if (cost.length(ctx.state.position, vp.position, &path) < params_.unreachable)
+            r.path = std::move(path);
+        lastGoal_ = r.goal;
+        return r;
+    }
+
+    void RacerPlanner::writeOutputs(const std::string &dir) const
+    {
+        writeFileAtomically(dir + "/" + getName() + "_iterations.csv",
+                            [&](std::ostream &os)
+                            {
+                                os << "t,clusters,relevant_cells,level2_cells,grid_tour,first_cell,first_clusters,mode,"
+                                      "astar,trigger_ms,hgrid_ms,viewpoints_ms,grid_cost_ms,grid_tsp_ms,"
+                                      "cost_matrix_ms,tsp_ms,refine_ms\n";
+                                for (const auto &l : log_)
+                                    os << l << '\n';
+                            });
+    }
+}  // namespace ompl_scope
