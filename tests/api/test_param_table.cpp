@@ -107,6 +107,14 @@ namespace
         {"refine_expansions", "expansion bound of each refinement edge search"},
         {"visited_radius", "viewpoints this close to a reached goal are not targeted again (m)"},
         {"coarse_expansions", "expansion bound of the 1 m known-free search"},
+        // racer (Racer.md)
+        {"grid_size", "edge of the level-1 hgrid cells in x and y (m)"},
+        {"min_free", "a level-1 cell splits into four level-2 cells past this many free voxels"},
+        {"min_unknown", "a cell is relevant while it holds this many unknown voxels (or a frontier)"},
+        {"consistent_cost",
+         "added to grid-tour arcs that keep the previous first / second cells or join level-1 siblings (a bonus when negative)"},
+        {"consistent_cost2", "added to the straight-line grid-tour costs"},
+        {"near_radius", "vehicle-to-cell grid costs use the A* length within this distance (m)"},
         // oracle
         {"viewpoint_spacing", "spacing of candidate viewpoints (m); the path lattice is twice as fine"},
         {"yaw_count", "yaws tried per candidate position"},

@@ -199,7 +199,7 @@ TEST_P(StuckSlit, FrontierBehindSlitNarrowerThanVehicleEndsTheRun)
 }
 
 INSTANTIATE_TEST_SUITE_P(AllPlanners, StuckSlit,
-                         ::testing::Values("nearest_frontier", "fuel", "faep", "falcon", "scope"));
+                         ::testing::Values("nearest_frontier", "fuel", "faep", "racer", "falcon", "scope"));
 
 // Control for (a): with a 0.8 m door the same planner does go through and explores room B, so
 // the test above measures the slit, not a sealed scene.

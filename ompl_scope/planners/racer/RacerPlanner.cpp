@@ -152,7 +152,7 @@ namespace ompl_scope
     /** Counters and choices of one full replan (racer_iterations.csv). */
     struct RacerPlanner::Record
     {
-        int clusters{0}, relevant{0}, level2{0}, tourLength{0}, first{-1}, inFirst{0}, mode{-1};
+        int clusters{0}, skipped{0}, relevant{0}, level2{0}, tourLength{0}, first{-1}, inFirst{0}, mode{-1};
         std::size_t astar{0};
     };
 
@@ -197,23 +197,65 @@ namespace ompl_scope
         FuelPathCost cost(ctx.checker, params_);
         lastReplan_ = s.time;
         target_ = -1;
-        Record rec;
         {
             ScopedStage st(ctx.timer, "viewpoints");
             fis_.syncEntries(ctx.frontier, ctx.blacklist);
-            std::vector<std::pair<int, Eigen::Vector3d>> means;
-            for (const auto &e : fis_.entries())
-                means.emplace_back(e.id, e.mean);
-            grid_->setFrontiers(means);
         }
-        const auto &E = fis_.entries();
-        rec.clusters = (int)E.size();
-        if (E.empty())
+        if (fis_.entries().empty())
             return PlanResult{};  // RACER's FINISH: no coverable frontier
         {
             ScopedStage st(ctx.timer, "cost_matrix");
             fis_.updateCosts(cost);
         }
+        // A goal the bounded A* cannot reach is confirmed by a full search (as FUEL's planner
+        // does); a cluster out of reach is left out of this replan and the tours are made again.
+        skip_.clear();
+        Record rec;
+        PlanResult r;
+        while (true)
+        {
+            rec = Record();
+            rec.skipped = (int)skip_.size();
+            r = attempt(ctx, cost, rec);
+            if (r.status != PlanResult::Status::Goal || !r.path.empty())
+                break;
+            FrontierCost exact(ctx.checker, ctx.problem.vehicle, FrontierCost::kUnbounded);
+            if (exact.pathLength(s.position, r.goal).has_value())
+                break;
+            skip_.push_back(r.target);
+            target_ = -1;
+        }
+        rec.astar = cost.searches();
+
+        char line[320];
+        const auto &stg = ctx.timer.stages();
+        auto ms = [&](const char *k)
+        {
+            auto it = stg.find(k);
+            return it == stg.end() ? 0.0 : it->second;
+        };
+        std::snprintf(line, sizeof line, "%.3f,%d,%d,%d,%d,%d,%d,%d,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f",
+                      s.time, rec.clusters, rec.skipped, rec.relevant, rec.level2, rec.tourLength, rec.first,
+                      rec.inFirst, rec.mode, rec.astar, ms("trigger"), ms("hgrid"), ms("viewpoints"), ms("grid_cost"),
+                      ms("grid_tsp"), ms("cost_matrix"), ms("tsp"), ms("refine"));
+        log_.emplace_back(line);
+        return r;
+    }
+
+    PlanResult RacerPlanner::attempt(const PlanningContext &ctx, FuelPathCost &cost, Record &rec)
+    {
+        const auto &E = fis_.entries();
+        {
+            ScopedStage st(ctx.timer, "viewpoints");
+            std::vector<std::pair<int, Eigen::Vector3d>> means;
+            for (const auto &e : E)
+                if (!contains(skip_, e.id))
+                    means.emplace_back(e.id, e.mean);
+            grid_->setFrontiers(means);
+            rec.clusters = (int)means.size();
+        }
+        if (rec.clusters == 0)
+            return PlanResult{};
         const std::vector<int> tour = gridTour(ctx, cost, rec);
         gridTour_ = tour;
 
@@ -241,22 +283,7 @@ namespace ompl_scope
             if (contains(ids, E[k].id))
                 slots.push_back((int)k);
         rec.inFirst = (int)slots.size();
-        const PlanResult r = choose(ctx, cost, slots, haveNext ? &next : nullptr, rec);
-        rec.astar = cost.searches();
-
-        char line[320];
-        const auto &stg = ctx.timer.stages();
-        auto ms = [&](const char *k)
-        {
-            auto it = stg.find(k);
-            return it == stg.end() ? 0.0 : it->second;
-        };
-        std::snprintf(line, sizeof line, "%.3f,%d,%d,%d,%d,%d,%d,%d,%zu,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f,%.4f",
-                      s.time, rec.clusters, rec.relevant, rec.level2, rec.tourLength, rec.first, rec.inFirst, rec.mode,
-                      rec.astar, ms("trigger"), ms("hgrid"), ms("viewpoints"), ms("grid_cost"), ms("grid_tsp"),
-                      ms("cost_matrix"), ms("tsp"), ms("refine"));
-        log_.emplace_back(line);
-        return r;
+        return choose(ctx, cost, slots, haveNext ? &next : nullptr, rec);
     }
 
     std::vector<int> RacerPlanner::gridTour(const PlanningContext &ctx, FuelPathCost &cost, Record &rec)
@@ -358,6 +385,8 @@ namespace ompl_scope
             double bestCost = 1e18;
             for (std::size_t k = 0; k < E.size(); ++k)
             {
+                if (contains(skip_, E[k].id))
+                    continue;
                 const double d = endCost(cost, c, E[k].mean);
                 if (d < bestCost)
                 {
@@ -397,14 +426,15 @@ namespace ompl_scope
 
     void RacerPlanner::writeOutputs(const std::string &dir) const
     {
-        writeFileAtomically(dir + "/" + getName() + "_iterations.csv",
-                            [&](std::ostream &os)
-                            {
-                                os << "t,clusters,relevant_cells,level2_cells,grid_tour,first_cell,first_clusters,mode,"
-                                      "astar,trigger_ms,hgrid_ms,viewpoints_ms,grid_cost_ms,grid_tsp_ms,"
-                                      "cost_matrix_ms,tsp_ms,refine_ms\n";
-                                for (const auto &l : log_)
-                                    os << l << '\n';
-                            });
+        writeFileAtomically(
+            dir + "/" + getName() + "_iterations.csv",
+            [&](std::ostream &os)
+            {
+                os << "t,clusters,skipped,relevant_cells,level2_cells,grid_tour,first_cell,first_clusters,mode,"
+                      "astar,trigger_ms,hgrid_ms,viewpoints_ms,grid_cost_ms,grid_tsp_ms,"
+                      "cost_matrix_ms,tsp_ms,refine_ms\n";
+                for (const auto &l : log_)
+                    os << l << '\n';
+            });
     }
 }  // namespace ompl_scope

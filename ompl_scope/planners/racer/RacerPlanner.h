@@ -155,6 +155,7 @@ namespace ompl_scope
         struct Record;
         bool replanDue(const PlanningContext &ctx) const;
         PlanResult replan(const PlanningContext &ctx);
+        PlanResult attempt(const PlanningContext &ctx, FuelPathCost &cost, Record &rec);
         std::vector<int> gridTour(const PlanningContext &ctx, FuelPathCost &cost, Record &rec);
         std::vector<int> frontierTour(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &slots,
                                       const Eigen::Vector3d *next);
@@ -173,6 +174,7 @@ namespace ompl_scope
         std::unique_ptr<RacerGrid> grid_;
         FuelFrontierInfo fis_;
         std::vector<int> gridTour_;
+        std::vector<int> skip_;  // clusters found out of reach in this replan
         int target_{-1};
         Eigen::Vector3d lastGoal_{0, 0, 0};
         double lastReplan_{-1e9};
