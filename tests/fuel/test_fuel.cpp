@@ -21,14 +21,6 @@ namespace
     using World = fixtures::HandMadeWorld;
 
     const Box3 kCorridor{{0, 0, 0}, {14, 3, 2}};
-
-    int clusterAt(const FrontierManager &fm, double x)
-    {
-        for (const auto &c : fm.clusters())
-            if (std::abs(c.mean.x() - x) < 0.5)
-                return c.id;
-        return -2;
-    }
 }  // namespace
 
 TEST(FuelCost, AgainstHandValues)
@@ -148,8 +140,8 @@ TEST(FuelPlanner, TourVisitsPillarsAlongTheCorridorInOrder)
     for (const char *k : {"viewpoints", "cost_matrix", "tsp", "refine"})
         EXPECT_TRUE(w.timer.stages().count(k)) << k;
     // Tour: the pillars from the nearest to the farthest.
-    const std::vector<int> want{clusterAt(w.frontier, 3.0), clusterAt(w.frontier, 6.0), clusterAt(w.frontier, 9.0),
-                                clusterAt(w.frontier, 12.0)};
+    const std::vector<int> want{fixtures::clusterAtX(w.frontier, 3.0), fixtures::clusterAtX(w.frontier, 6.0),
+                                fixtures::clusterAtX(w.frontier, 9.0), fixtures::clusterAtX(w.frontier, 12.0)};
     EXPECT_EQ(planner.lastTour(), want);
     EXPECT_EQ(r.target, want[0]);
     // The goal is a viewpoint of the first pillar, not behind it.
@@ -160,15 +152,8 @@ TEST(FuelPlanner, TourVisitsPillarsAlongTheCorridorInOrder)
     EXPECT_TRUE(isView);
     ASSERT_GE(r.path.size(), 2u);
     // Keep while nothing triggers; replan when the trajectory is about to end.
-    w.timer.clear();
-    w.changes = MapUpdate();
-    VehicleState s2 = s;
-    s2.time = 0.5;
-    PlanningContext ctx2{w.problem, w.map,     w.frontier, nullptr, *w.checker, w.blacklist,
-                         w.camera,  w.changes, s2,         w.timer, 3.0,        nullptr};
-    EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Keep);
-    ctx2.remaining_s = 0.2;
-    EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Goal);
+    EXPECT_EQ(w.planAgain(planner, s, 0.5, 3.0), PlanResult::Status::Keep);
+    EXPECT_EQ(w.planAgain(planner, s, 0.5, 0.2), PlanResult::Status::Goal);
     // From the far end the order reverses.
     VehicleState s3;
     s3.position = {13.5, 1.5, 1.0};

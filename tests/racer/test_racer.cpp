@@ -32,14 +32,6 @@ namespace
         const Box3 b = w.map.taskBox();
         fill(w, b.min, b.max, Voxel::Unknown);
     }
-
-    int clusterNear(const FrontierManager &fm, double x)
-    {
-        for (const auto &c : fm.clusters())
-            if (std::abs(c.mean.x() - x) < 0.5)
-                return c.id;
-        return -2;
-    }
 }  // namespace
 
 TEST(RacerGrid, SplitsALevelOneCellOncePastMinFree)
@@ -282,23 +274,11 @@ TEST(RacerPlanner, FirstCellFrontiersAreToured)
     EXPECT_EQ(planner.lastGridTour(), (std::vector<int>{0, 1}));
     // The frontier tour ends towards cell 1: the pillar away from it comes first, although the
     // other is nearer (without the second cell's pillar the nearer one is first, below).
-    EXPECT_EQ(r.target, clusterNear(w.frontier, 1.2));
-    const FrontierCluster *c = w.frontier.find(r.target);
-    ASSERT_NE(c, nullptr);
-    bool isView = false;
-    for (const auto &v : c->viewpoints)
-        isView = isView || (v.position - r.goal).norm() < 1e-9;
-    EXPECT_TRUE(isView);
+    EXPECT_EQ(r.target, fixtures::clusterAtX(w.frontier, 1.2));
+    EXPECT_TRUE(World::isViewpointOf(w.frontier.find(r.target), r.goal));
     // Keep while nothing triggers; a replan once the trajectory is about to end.
-    w.timer.clear();
-    w.changes = MapUpdate();
-    VehicleState s2 = s;
-    s2.time = 0.1;
-    PlanningContext ctx2{w.problem, w.map,     w.frontier, nullptr, *w.checker, w.blacklist,
-                         w.camera,  w.changes, s2,         w.timer, 3.0,        nullptr};
-    EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Keep);
-    ctx2.remaining_s = 0.1;
-    EXPECT_EQ(planner.plan(ctx2).status, PlanResult::Status::Goal);
+    EXPECT_EQ(w.planAgain(planner, s, 0.1, 3.0), PlanResult::Status::Keep);
+    EXPECT_EQ(w.planAgain(planner, s, 0.1, 0.1), PlanResult::Status::Goal);
 
     World alone(Box3{{0, 0, 0}, {20, 3, 2}});
     for (double x : {1.2, 4.0})
@@ -311,17 +291,17 @@ TEST(RacerPlanner, FirstCellFrontiersAreToured)
     const PlanResult r3 = p2.plan(ctx3);
     ASSERT_EQ(r3.status, PlanResult::Status::Goal);
     EXPECT_EQ(p2.lastGridTour(), std::vector<int>{0});
-    EXPECT_EQ(r3.target, clusterNear(alone.frontier, 4.0));
+    EXPECT_EQ(r3.target, fixtures::clusterAtX(alone.frontier, 4.0));
 }
 
 TEST(RacerPlanner, NoTargetWithoutFrontier)
 {
+    // Known and frontier-free: the hgrid has no relevant cell and the FIS no entry.
     World w(Box3{{0, 0, 0}, {20, 3, 2}});
     w.commit();
     RacerPlanner planner(w.si);
     planner.resetExploration();
-    VehicleState s;
-    s.position = {1, 1.5, 1};
-    PlanningContext ctx = w.context(s);
-    EXPECT_EQ(planner.plan(ctx).status, PlanResult::Status::NoTarget);
+    EXPECT_EQ(w.planAgain(planner, VehicleState(), 0.0, 0.0), PlanResult::Status::NoTarget);
+    ASSERT_NE(planner.grid(), nullptr);
+    EXPECT_TRUE(planner.grid()->relevantCells().empty());
 }

@@ -8,10 +8,20 @@
 #include "ompl_scope/mapping/OctomapMirror.h"
 #include "ompl_scope/planners/ExplorationPlanner.h"
 
+#include <cmath>
 #include <memory>
 
 namespace ompl_scope::fixtures
 {
+    /** \brief Id of the first cluster of fm whose mean lies within 0.5 m of x along x, or -2. */
+    inline int clusterAtX(const FrontierManager &fm, double x)
+    {
+        for (const auto &c : fm.clusters())
+            if (std::abs(c.mean.x() - x) < 0.5)
+                return c.id;
+        return -2;
+    }
+
     struct HandMadeWorld
     {
         Problem problem;
@@ -69,6 +79,25 @@ namespace ompl_scope::fixtures
             mirror.apply(changes);
             esdf.update(changes);
             frontier.update(changes);
+        }
+        /** \brief Status of planner's answer at s moved to time t with remaining s of flight left
+            and no map change since the last plan (timer cleared). */
+        PlanResult::Status planAgain(ExplorationPlanner &planner, VehicleState s, double t, double remaining)
+        {
+            timer.clear();
+            changes = MapUpdate();
+            s.time = t;
+            PlanningContext ctx = context(s);
+            ctx.remaining_s = remaining;
+            return planner.plan(ctx).status;
+        }
+        /** \brief True when p is one of c's viewpoints (c may be null). */
+        static bool isViewpointOf(const FrontierCluster *c, const Eigen::Vector3d &p)
+        {
+            bool found = false;
+            for (std::size_t i = 0; c && i < c->viewpoints.size(); ++i)
+                found = found || (c->viewpoints[i].position - p).norm() < 1e-9;
+            return found;
         }
         /** \brief Planning context at vehicle state s (with the ESDF). */
         PlanningContext context(const VehicleState &s)

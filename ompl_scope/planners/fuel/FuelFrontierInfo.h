@@ -5,6 +5,7 @@
 #include "ompl_scope/frontier/Blacklist.h"
 #include "ompl_scope/frontier/Frontier.h"
 #include "ompl_scope/trajectory/PathSearch.h"
+#include "ompl_scope/world/Problem.h"
 
 #include <cstdint>
 #include <unordered_map>
@@ -29,6 +30,12 @@ namespace ompl_scope
         double astar_weight{1e4};
         /** \brief Length assigned when no path is found (FUEL: 1000 m, "unreachable"). */
         double unreachable{1000.0};
+        /** \brief Takes v_max from the vehicle, and yaw_rate too unless costYawRate > 0. */
+        void setVehicle(const VehicleLimits &vehicle, double costYawRate)
+        {
+            v_max = vehicle.v_max;
+            yaw_rate = costYawRate > 0 ? costYawRate : vehicle.yaw_rate_max;
+        }
     };
 
     /** \brief FUEL's path length and edge cost: L is the straight segment when it is known-free,

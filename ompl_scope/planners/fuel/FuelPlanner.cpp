@@ -75,8 +75,7 @@ namespace ompl_scope
     PlanResult FuelPlanner::replan(const PlanningContext &ctx)
     {
         const VehicleState &s = ctx.state;
-        params_.v_max = ctx.problem.vehicle.v_max;
-        params_.yaw_rate = costYawRate_ > 0 ? costYawRate_ : ctx.problem.vehicle.yaw_rate_max;
+        params_.setVehicle(ctx.problem.vehicle, costYawRate_);
         FuelPathCost cost(ctx.checker, params_);
         lastReplan_ = s.time;
         target_ = -1;

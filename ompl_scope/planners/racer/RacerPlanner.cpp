@@ -171,7 +171,11 @@ namespace ompl_scope
             else
                 grid_->update(ctx.changes.changed);
         }
-        return due ? replan(ctx) : PlanResult::keep();
+        if (!due)
+            return PlanResult::keep();
+        lastReplan_ = ctx.state.time;
+        target_ = -1;
+        return replan(ctx);
     }
 
     bool RacerPlanner::replanDue(const PlanningContext &ctx) const
@@ -192,11 +196,8 @@ namespace ompl_scope
     PlanResult RacerPlanner::replan(const PlanningContext &ctx)
     {
         const VehicleState &s = ctx.state;
-        params_.v_max = ctx.problem.vehicle.v_max;
-        params_.yaw_rate = costYawRate_ > 0 ? costYawRate_ : ctx.problem.vehicle.yaw_rate_max;
+        params_.setVehicle(ctx.problem.vehicle, costYawRate_);
         FuelPathCost cost(ctx.checker, params_);
-        lastReplan_ = s.time;
-        target_ = -1;
         {
             ScopedStage st(ctx.timer, "viewpoints");
             fis_.syncEntries(ctx.frontier, ctx.blacklist);
