@@ -186,9 +186,21 @@ namespace ompl_scope
         return fis_.anyCovered(ctx.frontier, ctx.changes.box, coveredFraction_);
     }
 
-    double RacerPlanner::endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+    double RacerPlanner::knownLength(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
+                                     const Eigen::Vector3d &b) const
+    {
+        // Grid costs search only between ends free on the known map: a centre in unknown space
+        // takes the fallback (no known-free path ends there).
+        if (!ctx.checker.isFreeInGrid(a) || !ctx.checker.isFreeInGrid(b))
+            return -1.0;
+        const double L = cost.length(a, b);
+        return L < params_.unreachable ? L : -1.0;
+    }
+
+    double RacerPlanner::endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
         // RACER's grid legs: the path length, or the distance plus consistent_cost2 without a path.
+        // The search may start next to a (its escape rule), so it is tried whatever a's state.
         const double L = cost.length(a, b);
         return L < params_.unreachable ? L : (b - a).norm() + tourCosts_.penalty;
     }
@@ -300,14 +312,8 @@ namespace ompl_scope
             ScopedStage st(ctx.timer, "grid_cost");
             std::vector<int> first, second;
             racerConsistentCells(*grid_, gridTour_, cells, first, second);
-            // A* only between known-free ends: a search to an unknown or blocked centre fails anyway.
             const auto length = [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
-            {
-                if (!ctx.checker.isFreeInGrid(a) || !ctx.checker.isFreeInGrid(b))
-                    return -1.0;
-                const double L = cost.length(a, b);
-                return L < params_.unreachable ? L : -1.0;
-            };
+            { return knownLength(ctx, cost, a, b); };
             m = racerGridCosts(*grid_, cells, ctx.state.position, first, second, tourCosts_, length);
         }
         std::vector<int> tour;

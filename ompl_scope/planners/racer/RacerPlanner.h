@@ -7,6 +7,7 @@
 #include "ompl_scope/planners/racer/RacerGrid.h"
 #include "ompl_scope/tsp/CostMatrix.h"
 
+#include <functional>
 #include <memory>
 #include <string>
 #include <vector>
@@ -162,7 +163,9 @@ namespace ompl_scope
         PlanResult choose(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &slots,
                           const Eigen::Vector3d *next, Record &rec);
         PlanResult goal(const PlanningContext &ctx, FuelPathCost &cost, std::size_t slot, const Viewpoint &vp);
-        double endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b);
+        double knownLength(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
+                           const Eigen::Vector3d &b) const;
+        double endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
 
         RacerGridConfig gridCfg_;
         RacerTourCosts tourCosts_;
