@@ -197,11 +197,13 @@ namespace ompl_scope
         return L < params_.unreachable ? L : -1.0;
     }
 
-    double RacerPlanner::endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
+    double RacerPlanner::endCost(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
+                                 const Eigen::Vector3d &b) const
     {
         // RACER's grid legs: the path length, or the distance plus consistent_cost2 without a path.
-        // The search may start next to a (its escape rule), so it is tried whatever a's state.
-        const double L = cost.length(a, b);
+        // A known-free path cannot end at a b that is not free (a next cell's centre in unknown
+        // space), so no search is run then; a may be anywhere (searches escape an invalid start).
+        const double L = ctx.checker.isFreeInGrid(b) ? cost.length(a, b) : params_.unreachable;
         return L < params_.unreachable ? L : (b - a).norm() + tourCosts_.penalty;
     }
 
@@ -358,7 +360,7 @@ namespace ompl_scope
                 for (int i = 1; i <= k; ++i)
                 {
                     m(i, 0) = big;
-                    m(i, n - 1) = endCost(cost, E[slots[i - 1]].views.front().position, *next) / params_.v_max;
+                    m(i, n - 1) = endCost(ctx, cost, E[slots[i - 1]].views.front().position, *next) / params_.v_max;
                     m(n - 1, i) = big;
                 }
                 m(0, n - 1) = big;
@@ -394,7 +396,7 @@ namespace ompl_scope
             {
                 if (contains(skip_, E[k].id))
                     continue;
-                const double d = endCost(cost, c, E[k].mean);
+                const double d = endCost(ctx, cost, c, E[k].mean);
                 if (d < bestCost)
                 {
                     bestCost = d;
@@ -415,7 +417,7 @@ namespace ompl_scope
         rec.mode = slots.size() == 1 ? 1 : 2;
         FuelRefineEnd end;
         if (slots.size() == 1 && next)
-            end = [&](const Viewpoint &v) { return endCost(cost, v.position, *next) / params_.v_max; };
+            end = [&](const Viewpoint &v) { return endCost(ctx, cost, v.position, *next) / params_.v_max; };
         const FuelRefined fr = fuelRefine(s, cost, views, refine_, end);
         return goal(ctx, cost, (std::size_t)order.front(), fr.views.front());
     }

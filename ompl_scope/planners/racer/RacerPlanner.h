@@ -165,7 +165,8 @@ namespace ompl_scope
         PlanResult goal(const PlanningContext &ctx, FuelPathCost &cost, std::size_t slot, const Viewpoint &vp);
         double knownLength(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
                            const Eigen::Vector3d &b) const;
-        double endCost(FuelPathCost &cost, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
+        double endCost(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
+                       const Eigen::Vector3d &b) const;
 
         RacerGridConfig gridCfg_;
         RacerTourCosts tourCosts_;
