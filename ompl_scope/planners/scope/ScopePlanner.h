@@ -61,7 +61,12 @@ namespace ompl_scope
         frontier is assigned to nodes, the activated nodes are probed and clustered into regions;
         then the proximal planner picks the cheapest activated node within 2 hops of the start
         nodes (isolated regions first), or, only when it finds none, the region-sequence planner
-        solves an open TSP over the regions and targets the first one. */
+        solves an open TSP over the regions and targets the first one.
+
+        @par External documentation
+        K. Li, S. Zheng, L. Xiu, Y. Sheng, X.-P. Zhang, D. Huang and X. Chen, SCOPE: Skeleton
+        Graph-Based Computation-Efficient Framework for Autonomous UAV Exploration, IEEE Robotics
+        and Automation Letters (to appear). */
     class ScopePlanner : public ExplorationPlanner
     {
     public:
@@ -162,7 +167,7 @@ namespace ompl_scope
         double getMinGoalDistance() const { return minGoalDist_; }
         /** \brief Cost and fly the route the vehicle will take: skip leading skeleton nodes it sees
             past and the candidate node when the viewpoint is seen from the node before it (false:
-            the whole node chain, as sessions 1-5). */
+            the whole node chain). */
         void setTrimRoute(bool v) { trimRoute_ = v; }
         /** \brief See setTrimRoute(). */
         bool getTrimRoute() const { return trimRoute_; }
@@ -249,7 +254,7 @@ namespace ompl_scope
         double lookahead_{1.0};  // with sequence_length 4: 20 seeds, faster on every scene (ScopePlanner.md)
         int sequenceLength_{4};
         bool secondaryYaw_{true};
-        double viewpointTolerance_{0.2};  // 20 seeds: faster on every scene (ScopePlanner.md, session 9)
+        double viewpointTolerance_{0.2};  // faster on every EPEE scene (ScopePlanner.md)
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).
