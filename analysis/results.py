@@ -189,15 +189,30 @@ def soak_section(study):
 
 
 def scale_section(study, outdir):
-    sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
-    try:
-        import scale  # analysis/scale.py
-    except ImportError:
-        fail(f"{study}: analysis/scale.py is needed for the scale study")
+    """analysis/scale.py over the benchmark studies inside study/ (one per scene size)."""
+    dirs = sorted(os.path.join(study, d) for d in os.listdir(study)
+                  if os.path.exists(os.path.join(study, d, "results.db")))
+    if not dirs:
+        fail(f"{study}: no benchmark study (a folder with results.db) inside")
     dest = os.path.join(outdir, "results", "scale")
     os.makedirs(dest, exist_ok=True)
-    md, figs = scale.report(study, dest)
-    return [md.strip()] + [f"\n![{os.path.basename(f)}](results/scale/{os.path.basename(f)})" for f in figs]
+    script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scale.py")
+    r = subprocess.run([sys.executable, script, *dirs, "--out", dest], capture_output=True, text=True)
+    if r.returncode != 0:
+        fail(f"{study}: scale.py failed: {r.stderr.strip()}")
+    with open(os.path.join(dest, "scale.md")) as f:
+        out = [f.read().strip()]
+    cmds = [c for c in (command_of(d) for d in dirs) if c]
+    if cmds:
+        out = ["Made by:", "", "```", *cmds, "```", ""] + out
+    if os.path.exists(os.path.join(dest, "scale.png")):
+        out.append("\n![scale.png](results/scale/scale.png)")
+    return out
+
+
+def generic_section(study, outdir):
+    """Any other benchmark study: its table, summary and figures under the folder's name."""
+    return benchmark_section(study, os.path.basename(study), outdir)
 
 
 def main(argv):
@@ -239,6 +254,22 @@ def main(argv):
             doc += soak_section(study)
         elif name == "scale":
             doc += scale_section(study, outdir)
+        doc.append("")
+    known = {n for n, _ in SECTIONS}
+    for name in sorted(os.listdir(studies)):
+        study = os.path.join(studies, name)
+        if name in known or not os.path.exists(os.path.join(study, "table.md")):
+            continue
+        found += 1
+        title = name
+        if os.path.exists(os.path.join(study, "title.txt")):
+            with open(os.path.join(study, "title.txt")) as f:
+                title = f.read().strip()
+        doc += [f"## {title}", ""]
+        cmd = command_of(study)
+        if cmd:
+            doc += ["Made by:", "", "```", cmd, "```", ""]
+        doc += generic_section(study, outdir)
         doc.append("")
     if found == 0:
         fail(f"{studies}: none of the study folders {', '.join(n for n, _ in SECTIONS)}")
