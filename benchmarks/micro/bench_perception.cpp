@@ -3,7 +3,7 @@
 
    The flight is a 20 s deterministic nearest_frontier run on problems/office.yaml, or on the
    problem in OMPL_SCOPE_BENCH_PROBLEM with its scene files in OMPL_SCOPE_BENCH_MAPS (e.g. the
-   EPEE scenes in /work/shared/maps); OMPL_SCOPE_BENCH_POSES=trajectory.csv of a run replays
+   EPEE scenes in ../shared/maps); OMPL_SCOPE_BENCH_POSES=trajectory.csv of a run replays
    that run's poses instead of flying. Each iteration of a BM_Frame* benchmark is one 15 Hz frame
    of the flight (in order, restarting from an empty map at its end), so its time per iteration is
    the per-frame cost the simulator pays; the 10x real-time budget of a whole frame is
