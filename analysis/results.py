@@ -7,13 +7,16 @@ writes command.txt into every study folder). Known folders, each optional:
   table1/         ompl_scope_benchmark on the paper's scenes, every planner (Table I)
   procedural/     ompl_scope_benchmark on the procedural problems of problems/
   ablations/      ompl_scope_benchmark of SCOPE and its scope_* variants (Table II)
-  scale/          the scale study (analysis/scale.py makes its table and figure)
+  scale/          the scale study: one ompl_scope_benchmark folder per scene size inside
+                  (analysis/scale.py makes its table and figure)
   observability/  one ompl_scope_scene_info JSON per scene (<scene>.json)
   soak/           soak.txt: the output of ompl_scope_soak
 
-The document (default benchmarks/RESULTS.md) is stamped with the commit, the CPU and the date,
-and gets the figures copied beside it (benchmarks/results/<study>/); the negative results are
-the committed table benchmarks/results/negative.md. Written atomically.
+Any other folder with a table.md (an ompl_scope_benchmark study) gets a section titled by its
+title.txt. The document (default benchmarks/RESULTS.md) is stamped with the commit, the CPU and
+the date, gets the figures copied beside it (benchmarks/results/<study>/), and ends with the
+committed analyses benchmarks/results/*.md, the negative results (negative.md) last. Written
+atomically.
 """
 import json
 import os
@@ -273,13 +276,14 @@ def main(argv):
         doc.append("")
     if found == 0:
         fail(f"{studies}: none of the study folders {', '.join(n for n, _ in SECTIONS)}")
-    negative = os.path.join(ROOT, "benchmarks", "results", "negative.md")
-    if os.path.exists(negative):
-        with open(negative) as f:
-            text = f.read().strip().split("\n")
-        if text and text[0].startswith("# "):
-            text = text[1:]  # its own title: the section's heading replaces it
-        doc += ["## Measured and left off", "", "\n".join(text).strip(), ""]
+    # Committed analyses and the negative results (benchmarks/results/*.md), each under its title.
+    notes = os.path.join(ROOT, "benchmarks", "results")
+    names = sorted(f for f in os.listdir(notes) if f.endswith(".md")) if os.path.isdir(notes) else []
+    for f in sorted(names, key=lambda n: n == "negative.md"):  # the negative results last
+        with open(os.path.join(notes, f)) as fh:
+            text = fh.read().strip().split("\n")
+        title = text[0][2:] if text and text[0].startswith("# ") else f[:-3]
+        doc += [f"## {title}", "", "\n".join(text[1:] if text[0].startswith("# ") else text).strip(), ""]
     tmp = f"{out}.tmp.{os.getpid()}"
     with open(tmp, "w") as f:
         f.write("\n".join(doc).rstrip() + "\n")
