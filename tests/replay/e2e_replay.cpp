@@ -54,7 +54,7 @@ namespace
 
 TEST(ReplayE2E, ChromiumRendersAShortScopeRun)
 {
-    ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run setup.sh";
+    ASSERT_TRUE(fs::exists("/usr/bin/chromium")) << "Debian's chromium is missing: run setup.sh --tests";
     installPlaywright();
     ASSERT_FALSE(HasFailure());
     const fs::path dir = fs::temp_directory_path() / ("ompl_scope_e2e_replay_" + std::to_string(getpid()));
