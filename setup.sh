@@ -15,8 +15,8 @@ libboost-serialization-dev libboost-filesystem-dev libboost-system-dev libboost-
 python3-matplotlib python3-numpy sqlite3 clang-format git slurm-wlm munge
 r-base-core r-cran-shiny r-cran-shinyjs r-cran-dplyr r-cran-dbplyr r-cran-tidyr r-cran-ggplot2 r-cran-hmisc
 r-cran-rsqlite r-cran-markdown chromium nodejs zlib1g-dev libjs-three"
-# The replay's browser test runs Node (playwright-core from npm, into the build folder); a Node
-# that already brings its npm (e.g. NodeSource's nodejs) is kept.
+# The browser tests install their npm packages into the build folder: Debian's npm, unless the
+# installed Node brings its own (NodeSource's nodejs does, and conflicts with Debian's npm).
 command -v npm >/dev/null 2>&1 || PKGS="$PKGS npm"
 missing=""
 for p in $PKGS; do
