@@ -293,7 +293,10 @@ namespace ompl_scope
             // Face along the path so that the camera clears the way ahead.
             const Eigen::Vector3d dir = path[std::min(prefix.size(), path.size() - 1)] - prefix.back();
             const double yaw = dir.head<2>().norm() > 1e-6 ? wrapYaw(std::atan2(dir.y(), dir.x())) : v.yaw;
-            if ((prefix.back() - pos).norm() < 0.3)
+            // The prefix's end failed in the trajectory stage before (noise can make a known-free
+            // way one the stage cannot fly): as good as no way on.
+            const bool failed = ctx.blacklist.contains(prefix.back());
+            if ((prefix.back() - pos).norm() < 0.3 || failed)
             {
                 if (ctx.remaining_s > 0.0)
                     return PlanResult::keep();
@@ -311,6 +314,11 @@ namespace ompl_scope
                 {
                     const Eigen::Vector3d d = b - nodes_[l];
                     return PlanResult::makeGoal(nodes_[l], wrapYaw(std::atan2(d.y(), d.x())), (int)next_);
+                }
+                if (failed)
+                {
+                    leave(true);
+                    continue;
                 }
             }
             PlanResult r = PlanResult::makeGoal(prefix.back(), yaw, (int)next_);
