@@ -21,6 +21,14 @@ def family(scene):
     return scene.split("_")[0]
 
 
+def first(d, *names):
+    """The value of the first of names that d has (the harness's column names, then older ones)."""
+    for n in names:
+        if d.get(n) is not None:
+            return d[n]
+    return None
+
+
 def collect(dirs):
     """(scene, planner) -> aggregated row, over every run of every study folder."""
     rows = {}
@@ -28,21 +36,22 @@ def collect(dirs):
     for d in dirs:
         con = common.connect(os.path.join(d, "results.db"))
         for name, e in common.experiments(con).items():
-            if e.get("task_box_volume"):
-                volume[name] = float(e["task_box_volume"])
+            v = first(e, "task_box_volume_m3", "task_box_volume")
+            if v:
+                volume[name] = float(v)
         for r in common.runs(con):
             rows.setdefault((r["scene"], r["planner"]), []).append(r)
     out = []
     for (scene, planner), rs in rows.items():
-        def vals(key):
-            return [float(r[key]) for r in rs if r.get(key) is not None]
-        mean, _ = common.mean_std(vals("planning_ms_mean"))
-        p95, _ = common.mean_std(vals("planning_ms_p95"))
-        rss = max(vals("peak_rss"), default=None)
-        rtf = [float(r["exploration_time"]) / float(r["sim_wall_time"]) for r in rs
-               if r.get("exploration_time") and r.get("sim_wall_time")]
+        def vals(*keys):
+            return [float(first(r, *keys)) for r in rs if first(r, *keys) is not None]
+        mean, _ = common.mean_std(vals("planning_time_mean_ms", "planning_ms_mean"))
+        p95, _ = common.mean_std(vals("planning_time_p95_ms", "planning_ms_p95"))
+        rss = max(vals("peak_rss_mb", "peak_rss"), default=None)
+        rtf = [float(first(r, "exploration_time_s", "exploration_time")) / float(first(r, "wall_time_s", "sim_wall_time"))
+               for r in rs if first(r, "exploration_time_s", "exploration_time") and first(r, "wall_time_s", "sim_wall_time")]
         out.append(dict(family=family(scene), scene=scene, planner=planner, runs=len(rs),
-                        completed=sum(1 for r in rs if r.get("completed")),
+                        completed=sum(1 for r in rs if first(r, "exploration_completed", "completed")),
                         volume=volume.get(scene), planning_ms_mean=mean, planning_ms_p95=p95,
                         peak_rss_mb=rss, realtime=min(rtf) if rtf else None))
     # Growth within a family: each scene's planning mean over the family's smallest scene's.
