@@ -236,7 +236,8 @@ TEST(Stuck, UnreachableGoalsEndTheRunAsStuck)
 // (c) A planner that returns the same reachable goal again and again: the vehicle gets there,
 // re-targeting the reached goal counts as loitering, the guard blacklists the spot, the planner
 // ignores that, and after max_loiters firings without progress the run ends as a livelock -
-// long before the 60 s no-progress timeout would.
+// long before the 60 s no-progress timeout would. (The vehicle passes the goal at speed and comes
+// back to it from its stopping point each time, so each round takes a few seconds.)
 TEST(Stuck, SameGoalAgainAndAgainEndsAsLivelock)
 {
     const Problem p = twoRooms(0.24);
@@ -247,7 +248,7 @@ TEST(Stuck, SameGoalAgainAndAgainEndsAsLivelock)
     EXPECT_FALSE(r.completed);
     EXPECT_EQ(r.loiters, (std::size_t)d.max_loiters);
     EXPECT_EQ(r.failed_goals, 0u);  // the goal is reachable: this is not the stuck case
-    EXPECT_LT(r.exploration_time_s, 15.0);
+    EXPECT_LT(r.exploration_time_s, 0.6 * d.no_progress_timeout_s);
     EXPECT_LT(r.iterations, (std::size_t)(d.max_loiters * d.loiter_goals + 60));
     EXPECT_EQ(r.collisions, 0u);
     ASSERT_FALSE(r.trajectory.empty());

@@ -5,8 +5,8 @@ Left out: row ids (they follow import order) and what the wall clock or the allo
 import sqlite3
 import sys
 
-WALL = {"time", "memory", "sim_wall_time", "peak_rss"}
-WALL_PREFIXES = ("planning_ms_", "replan_ms_", "total_ms_", "stage_", "perception_")
+WALL = {"time", "memory", "wall_time_s", "peak_rss_mb", "planning_time_so_far_s"}
+WALL_PREFIXES = ("planning_time_", "replan_time_", "cycle_time_", "stage_", "perception_")
 IDS = {"id", "experimentid", "plannerid"}
 
 
@@ -18,6 +18,8 @@ def main(path):
     db = sqlite3.connect(f"file:{path}?mode=ro", uri=True)
     columns = [r[1] for r in db.execute("PRAGMA table_info(runs)")]
     keep = sorted(c for c in columns if deterministic(c))
+    pcolumns = [r[1] for r in db.execute("PRAGMA table_info(progress)")]
+    pkeep = [c for c in pcolumns if c != "runid" and deterministic(c)]
     rows = db.execute(
         "SELECT runs.id, experiments.name, plannerConfigs.name, "
         + ", ".join(f"runs.{c}" for c in keep)
@@ -28,9 +30,9 @@ def main(path):
     for run_id, experiment, planner, *values in rows:
         props = ";".join(f"{c}={v!r}" for c, v in zip(keep, values))
         progress = db.execute(
-            "SELECT * FROM progress WHERE runid = ? ORDER BY time", (run_id,)
+            "SELECT " + ", ".join(pkeep) + " FROM progress WHERE runid = ? ORDER BY time", (run_id,)
         ).fetchall()
-        samples = ";".join(",".join(repr(v) for v in p[1:]) for p in progress)
+        samples = ";".join(",".join(repr(v) for v in p) for p in progress)
         run_index = values[keep.index("run_index")]
         lines.append(f"{experiment}/{planner}/{run_index}\t{props}\t{samples}")
     for line in sorted(lines):
