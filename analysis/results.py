@@ -218,6 +218,18 @@ def generic_section(study, outdir):
     return benchmark_section(study, os.path.basename(study), outdir)
 
 
+def heading(study, title):
+    """A study's section heading (its title.txt, else title) and the command that made it."""
+    if os.path.exists(os.path.join(study, "title.txt")):
+        with open(os.path.join(study, "title.txt")) as f:
+            title = f.read().strip()
+    out = [f"## {title}", ""]
+    cmd = command_of(study)
+    if cmd:
+        out += ["Made by:", "", "```", cmd, "```", ""]
+    return out
+
+
 def main(argv):
     args = list(argv)
     out = os.path.join(ROOT, "benchmarks", "RESULTS.md")
@@ -256,13 +268,7 @@ def main(argv):
         if not os.path.isdir(study):
             continue
         found += 1
-        if os.path.exists(os.path.join(study, "title.txt")):
-            with open(os.path.join(study, "title.txt")) as f:
-                title = f.read().strip()
-        doc += [f"## {title}", ""]
-        cmd = command_of(study)
-        if cmd:
-            doc += ["Made by:", "", "```", cmd, "```", ""]
+        doc += heading(study, title)
         if name in ("table1", "procedural", "ablations"):
             doc += benchmark_section(study, name, outdir)
         elif name == "observability":
@@ -278,14 +284,7 @@ def main(argv):
         if name in known or not os.path.exists(os.path.join(study, "table.md")):
             continue
         found += 1
-        title = name
-        if os.path.exists(os.path.join(study, "title.txt")):
-            with open(os.path.join(study, "title.txt")) as f:
-                title = f.read().strip()
-        doc += [f"## {title}", ""]
-        cmd = command_of(study)
-        if cmd:
-            doc += ["Made by:", "", "```", cmd, "```", ""]
+        doc += heading(study, name)
         doc += generic_section(study, outdir)
         doc.append("")
     if found == 0:
