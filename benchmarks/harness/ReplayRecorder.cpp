@@ -92,6 +92,11 @@ namespace ompl_scope
                     if (it != local.end() && kv.second < it->second)
                         out.edges.emplace_back(kv.second, it->second);
                 }
+            for (const Region &reg : regions.regions)
+            {
+                out.n_ext.push_back(reg.n_ext);
+                out.s_iso.push_back(reg.s_iso);
+            }
             graphs_.push_back(std::move(out));
         }
     }  // namespace harness

@@ -34,6 +34,10 @@ namespace ompl_scope
             std::vector<std::uint32_t> tags;
             /** \brief Undirected edges as pairs of positions in nodes (first < second). */
             std::vector<std::pair<std::uint32_t, std::uint32_t>> edges;
+            /** \brief Per region (tag - 1): N_ext, the node pairs across its border whose probes meet. */
+            std::vector<int> n_ext;
+            /** \brief Per region: its isolation score S_iso. */
+            std::vector<double> s_iso;
         };
 
         /** \brief Frame observer of a Simulator: records the changes of the occupied set frame by

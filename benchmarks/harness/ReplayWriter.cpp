@@ -97,6 +97,12 @@ namespace ompl_scope
                     w.u(e.second - e.first);
                     prev = e.first;
                 }
+                w.u(gr.s_iso.size());
+                for (std::size_t k = 0; k < gr.s_iso.size(); ++k)
+                {
+                    w.u((std::uint64_t)std::max(0, gr.n_ext[k]));
+                    w.u((std::uint64_t)std::max<std::int64_t>(0, q(gr.s_iso[k], 1e4)));
+                }
             }
 
             std::string readAll(const std::string &path, const char *what)
@@ -135,7 +141,7 @@ namespace ompl_scope
         std::string encodeReplay(const ExplorationResult &r, const Simulator &sim, const ReplayRecorder &rec)
         {
             ByteWriter w;
-            w.u(1);  // format version
+            w.u(2);  // format version
             w.indexSet(truthSurface(*sim.scene().truth, sim.map().geometry()));
             const std::size_t n = std::min(rec.frames().size(), r.trajectory.size());
             w.u(n);

@@ -16,7 +16,7 @@ namespace ompl_scope
         /** \brief The binary body of a replay (before compression): format version; the truth's
             surface cells; per frame the occupied cells added and removed (delta-coded index sets);
             the trajectory (ms, mm, mrad, mm/s; positions delta-coded), the coverage (litres), the
-            goals and the graph snapshots. benchmarks/replay/replay.js reads it back. */
+            goals and the graph snapshots (with each region's N_ext and S_iso in 1e-4). benchmarks/replay/replay.js reads it back. */
         std::string encodeReplay(const ExplorationResult &r, const Simulator &sim, const ReplayRecorder &rec);
 
         /** \brief Metadata of a replay as JSON that is safe inside a script element (every string

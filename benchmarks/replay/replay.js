@@ -42,7 +42,7 @@
   }
   function decode(bytes) {
     const r = new Reader(bytes);
-    if (r.u() !== 1) throw new Error('replay data: unknown format version');
+    if (r.u() !== 2) throw new Error('replay data: unknown format version');
     const d = { truth: r.set(), added: [], removed: [] };
     const n = r.u();
     for (let i = 0; i < n; ++i) { d.added.push(r.set()); d.removed.push(r.set()); }
@@ -68,6 +68,8 @@
       g.edges = new Uint32Array(2 * ne);
       let a = 0;
       for (let k = 0; k < ne; ++k) { a += r.u(); g.edges[2 * k] = a; g.edges[2 * k + 1] = a + r.u(); }
+      g.regions = [];
+      for (let k = r.u(); k > 0; --k) g.regions.push({ nExt: r.u(), sIso: r.u() / 1e4 });
       d.graphs.push(g);
     }
     if (r.p !== bytes.length) throw new Error('replay data: trailing bytes');

@@ -181,7 +181,7 @@ TEST(ReplayRecorder, EncodedRunDecodesToTheFinalMap)
     const ExplorationResult &r = run.result;
     ASSERT_GT(r.trajectory.size(), 20u);
     ByteReader in(encodeReplay(r, sim, *run.recorder));
-    EXPECT_EQ(in.u(), 1u);
+    EXPECT_EQ(in.u(), 2u);
     const auto truth = in.indexSet();
     ASSERT_FALSE(truth.empty());
     const GridGeometry &g = sim.map().geometry();
@@ -225,7 +225,8 @@ TEST(ReplayRecorder, EncodedRunDecodesToTheFinalMap)
         k % 6 == 5 ? (void)in.u() : (void)in.s();
     const std::size_t graphs = in.u();
     ASSERT_GE(graphs, 2u);
-    std::size_t nodes = 0, activated = 0;
+    std::size_t nodes = 0, activated = 0, regions = 0;
+    std::vector<double> scores;
     for (std::size_t k = 0; k < graphs; ++k)
     {
         EXPECT_LT(in.u(), n);
@@ -241,10 +242,20 @@ TEST(ReplayRecorder, EncodedRunDecodesToTheFinalMap)
             a += in.u();
             ASSERT_LT(a + in.u(), nodes);
         }
+        regions = in.u();
+        scores.clear();
+        for (std::size_t i = 0; i < regions; ++i)
+        {
+            in.u();
+            scores.push_back(in.u() / 1e4);
+        }
     }
     EXPECT_TRUE(in.atEnd());
     const auto *scope = dynamic_cast<const ScopePlanner *>(run.setup->explorationPlanner());
     ASSERT_NE(scope, nullptr);
     EXPECT_EQ(nodes, scope->graph()->numNodes());
     EXPECT_EQ(activated, scope->regions().regionOf.size());
+    ASSERT_EQ(regions, scope->regions().regions.size());
+    for (std::size_t i = 0; i < regions; ++i)
+        EXPECT_NEAR(scores[i], scope->regions().regions[i].s_iso, 1e-4) << "region " << i;
 }
