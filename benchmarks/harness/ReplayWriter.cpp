@@ -39,8 +39,10 @@ namespace ompl_scope
                 return "[" + num(v.x()) + ", " + num(v.y()) + ", " + num(v.z()) + "]";
             }
 
-            /** Occupied truth cells with a non-occupied face neighbour, as map cell indices. */
-            std::vector<std::uint32_t> truthSurface(const TruthGrid &truth, const GridGeometry &g)
+            /** Occupied truth cells with a free face neighbour inside the task box, as map cell indices:
+                the faces the flight can see (a slab's underside and the walls above the box are
+                left out, which the page would otherwise draw through the floor and the section). */
+            std::vector<std::uint32_t> truthSurface(const TruthGrid &truth, const GridGeometry &g, const Box3 &box)
             {
                 const GridGeometry &tg = truth.geometry();
                 const auto &occ = truth.data();
@@ -55,7 +57,7 @@ namespace ompl_scope
                     const Cell c = tg.cellOfIndex(i);
                     bool surface = false;
                     for (const Cell &k : d)
-                        surface = surface || !truth.occupied(c + k);
+                        surface = surface || (!truth.occupied(c + k) && box.contains(tg.center(c + k)));
                     if (!surface)
                         continue;
                     const Cell m = same ? c : g.cellOf(tg.center(c));
@@ -142,7 +144,7 @@ namespace ompl_scope
         {
             ByteWriter w;
             w.u(2);  // format version
-            w.indexSet(truthSurface(*sim.scene().truth, sim.map().geometry()));
+            w.indexSet(truthSurface(*sim.scene().truth, sim.map().geometry(), sim.problem().task_box));
             const std::size_t n = std::min(rec.frames().size(), r.trajectory.size());
             w.u(n);
             for (std::size_t i = 0; i < n; ++i)

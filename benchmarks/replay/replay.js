@@ -3,7 +3,7 @@
    put into the page as text (textContent), never as markup. */
 (function () {
   'use strict';
-  const t0 = performance.now();
+  performance.mark('replay:start');
   const $ = (id) => document.getElementById(id);
   const meta = JSON.parse($('replay-meta').textContent);
   const api = { ready: false, frame: 0, voxelsDrawn: 0, vehicle: [0, 0, 0], loadMs: 0, graphNodes: 0 };
@@ -21,7 +21,7 @@
     return new Uint8Array(await new Response(stream).arrayBuffer());
   }
   class Reader {
-    constructor(b) { this.b = b; this.p = 0; }
+    constructor(b, p) { this.b = b; this.p = p || 0; }
     u() {
       let v = 0, m = 1, c;
       do {
@@ -39,13 +39,51 @@
       for (let i = 0; i < n; ++i) a[i] = p += this.u();
       return a;
     }
+    skip(n) {  // n varints, unread: a varint ends at its first byte below 128
+      const b = this.b;
+      let p = this.p;
+      while (n > 0) {
+        if (p >= b.length) throw new Error('replay data: truncated');
+        if (!(b[p++] & 128)) --n;
+      }
+      this.p = p;
+    }
+  }
+  // The map's history, in one pass: one instance per cell and stay (the frames it appears and
+  // vanishes at), so that the slider sets a uniform and a count instead of rebuilding geometry.
+  function decodeHistory(r, n) {
+    let cap = 1 << 16, cells = new Uint32Array(cap), spans = new Float32Array(2 * cap), k = 0, removed = 0, live = null;
+    const addedUpTo = new Uint32Array(n), removedUpTo = new Uint32Array(n);
+    for (let f = 0; f < n; ++f) {
+      const na = r.u();
+      if (k + na > cap) {
+        while (k + na > cap) cap *= 2;
+        const c2 = new Uint32Array(cap), s2 = new Float32Array(2 * cap);
+        c2.set(cells.subarray(0, k)); s2.set(spans.subarray(0, 2 * k)); cells = c2; spans = s2;
+      }
+      for (let i = 0, c = 0; i < na; ++i, ++k) {
+        cells[k] = c += r.u(); spans[2 * k] = f; spans[2 * k + 1] = 1e9;
+        if (live) live.set(c, k);
+      }
+      const nr = r.u();
+      if (nr > 0 && !live) {  // most runs never lose a cell: the index is built at the first loss
+        live = new Map();
+        for (let j = 0; j < k; ++j) if (spans[2 * j + 1] > f) live.set(cells[j], j);
+      }
+      for (let i = 0, c = 0; i < nr; ++i) {
+        const inst = live.get(c += r.u());
+        if (inst !== undefined) { spans[2 * inst + 1] = f; live.delete(c); ++removed; }
+      }
+      addedUpTo[f] = k; removedUpTo[f] = removed;
+    }
+    return { cells: cells.subarray(0, k), spans: spans.subarray(0, 2 * k), addedUpTo, removedUpTo };
   }
   function decode(bytes) {
     const r = new Reader(bytes);
     if (r.u() !== 2) throw new Error('replay data: unknown format version');
-    const d = { truth: r.set(), added: [], removed: [] };
+    const d = { truth: r.set() };
     const n = r.u();
-    for (let i = 0; i < n; ++i) { d.added.push(r.set()); d.removed.push(r.set()); }
+    d.map = decodeHistory(r, n);
     d.t = new Float64Array(n); d.pos = new Float32Array(3 * n); d.yaw = new Float32Array(n); d.speed = new Float32Array(n);
     let t = 0, x = 0, y = 0, z = 0;
     for (let i = 0; i < n; ++i) {
@@ -59,21 +97,31 @@
     d.goals = [];
     for (let i = r.u(); i > 0; --i)
       d.goals.push({ t: r.s() / 1e3, p: [r.s() / 1e3, r.s() / 1e3, r.s() / 1e3], yaw: r.s() / 1e3, built: r.u() === 1 });
+    // Graph snapshots are only located here; one is decoded when the slider reaches it.
     d.graphs = [];
     for (let i = r.u(); i > 0; --i) {
-      const g = { frame: r.u(), iteration: r.u(), nodes: r.set() };
-      g.tags = new Uint32Array(g.nodes.length);
-      for (let k = 0; k < g.nodes.length; ++k) g.tags[k] = r.u();
-      const ne = r.u();
-      g.edges = new Uint32Array(2 * ne);
-      let a = 0;
-      for (let k = 0; k < ne; ++k) { a += r.u(); g.edges[2 * k] = a; g.edges[2 * k + 1] = a + r.u(); }
-      g.regions = [];
-      for (let k = r.u(); k > 0; --k) g.regions.push({ nExt: r.u(), sIso: r.u() / 1e4 });
+      const g = { frame: r.u(), iteration: r.u(), at: r.p };
+      const m = r.u();
+      r.skip(2 * m);  // node cells and tags
+      r.skip(2 * r.u());  // edges
+      r.skip(2 * r.u());  // regions
       d.graphs.push(g);
     }
     if (r.p !== bytes.length) throw new Error('replay data: trailing bytes');
+    d.bytes = bytes;
     return d;
+  }
+  function decodeGraph(d, gi) {
+    const r = new Reader(d.bytes, d.graphs[gi].at), g = { iteration: d.graphs[gi].iteration, nodes: r.set() };
+    g.tags = new Uint32Array(g.nodes.length);
+    for (let k = 0; k < g.nodes.length; ++k) g.tags[k] = r.u();
+    const ne = r.u();
+    g.edges = new Uint32Array(2 * ne);
+    for (let k = 0, a = 0; k < ne; ++k) { a += r.u(); g.edges[2 * k] = a; g.edges[2 * k + 1] = a + r.u(); }
+    g.regions = [];
+    for (let k = r.u(); k > 0; --k) g.regions.push({ nExt: r.u(), sIso: r.u() / 1e4, nodes: 0 });
+    for (const tag of g.tags) if (tag > 0 && tag <= g.regions.length) ++g.regions[tag - 1].nodes;
+    return g;
   }
 
   // ---- geometry helpers -----------------------------------------------------------------------
@@ -92,7 +140,7 @@
 
   const voxelVert = [
     'attribute vec3 offset; attribute vec2 span;',
-    'uniform float frame; uniform float zLo; uniform float zHi; uniform float colourByHeight; uniform vec3 tint;',
+    'uniform float frame; uniform float zLo; uniform float zHi; uniform float colourByHeight; uniform vec3 tint; uniform float clipZ; uniform float halfSide;',
     'varying vec3 vColor; varying float vZ;',
     'void main() {',
     '  vec3 p = position + offset; vZ = p.z;',
@@ -101,7 +149,8 @@
     '  float shade = 0.55 + 0.45 * abs(dot(normal, normalize(vec3(0.4, 0.3, 0.85))));',
     '  vColor = base * shade;',
     '  gl_Position = projectionMatrix * modelViewMatrix * vec4(p, 1.0);',
-    '  if (frame < span.x || frame >= span.y) gl_Position = vec4(2.0, 2.0, 2.0, 1.0);',
+    // Cells not there at the slider's frame, and cubes wholly above the section, are not rasterised.
+    '  if (frame < span.x || frame >= span.y || offset.z - halfSide > clipZ) gl_Position = vec4(2.0, 2.0, 2.0, 1.0);',
     '}'].join('\n');
   const voxelFrag = [
     'uniform float clipZ; uniform float opacity; varying vec3 vColor; varying float vZ;',
@@ -120,7 +169,7 @@
     g.maxInstancedCount = cells.length;
     const m = new THREE.ShaderMaterial({
       vertexShader: voxelVert, fragmentShader: voxelFrag, transparent: opts.opacity < 1, depthWrite: opts.opacity >= 1,
-      uniforms: { frame: { value: 0 }, zLo: { value: zLo }, zHi: { value: zHi }, clipZ: { value: 1e9 }, opacity: { value: opts.opacity },
+      uniforms: { frame: { value: 0 }, zLo: { value: zLo }, zHi: { value: zHi }, clipZ: { value: 1e9 }, halfSide: { value: 0.48 * res }, opacity: { value: opts.opacity },
                   colourByHeight: { value: opts.byHeight ? 1 : 0 }, tint: { value: new THREE.Color(opts.tint || 0x888888) } } });
     const mesh = new THREE.Mesh(g, m);
     mesh.frustumCulled = false;
@@ -134,10 +183,10 @@
     const g = new THREE.BufferGeometry();
     g.setAttribute('position', new THREE.BufferAttribute(p, 3));
     const m = new THREE.ShaderMaterial({
-      vertexShader: 'uniform float scale; varying float vZ; void main() { vZ = position.z; vec4 mv = modelViewMatrix * vec4(position, 1.0);' +
-                    ' gl_PointSize = max(1.0, scale / -mv.z); gl_Position = projectionMatrix * mv; }',
-      fragmentShader: 'uniform float clipZ; uniform float opacity; uniform vec3 tint; varying float vZ;' +
-                      ' void main() { if (vZ > clipZ) discard; gl_FragColor = vec4(tint, opacity); }',
+      // A point is one vertex: the section is decided there, and a clipped point costs no fill.
+      vertexShader: 'uniform float scale; uniform float clipZ; void main() { vec4 mv = modelViewMatrix * vec4(position, 1.0);' +
+                    ' gl_PointSize = max(1.0, scale / -mv.z); gl_Position = position.z > clipZ ? vec4(2.0, 2.0, 2.0, 1.0) : projectionMatrix * mv; }',
+      fragmentShader: 'uniform float opacity; uniform vec3 tint; void main() { gl_FragColor = vec4(tint, opacity); }',
       transparent: true, depthWrite: false,
       uniforms: { scale: { value: 1 }, clipZ: { value: 1e9 }, opacity: { value: 0.16 }, tint: { value: new THREE.Color(0xb8c0d0) } } });
     const pts = new THREE.Points(g, m);
@@ -162,30 +211,49 @@
     text($('title'), meta.problem + ' \u00b7 ' + meta.planner);
   }
 
+  // The vehicle's body, its frustum and the trajectory are also on layers of their own: api.pixels()
+  // renders one of them alone, so that a test can see what the section view leaves of it.
+  const LAYERS = { vehicle: 1, frustum: 2, trajectory: 3 };
+
   function build(d) {
-    const n = d.t.length;
+    const n = d.t.length, hist = d.map;
     const view = $('view');
-    const renderer = new THREE.WebGLRenderer({ antialias: true });
-    renderer.setPixelRatio(Math.min(2, window.devicePixelRatio || 1));
+    // The canvas has its size before the context exists: no drawing buffer is made twice.
+    const dpr = Math.min(2, window.devicePixelRatio || 1), canvas = document.createElement('canvas');
+    function fitCanvas() {
+      const w = Math.max(1, view.clientWidth), h = Math.max(1, view.clientHeight);
+      canvas.style.width = w + 'px'; canvas.style.height = h + 'px';
+      const pw = Math.round(w * dpr), ph = Math.round(h * dpr), changed = canvas.width !== pw || canvas.height !== ph;
+      if (changed && renderer) renderer.setSize(pw, ph, false);
+      else if (changed) { canvas.width = pw; canvas.height = ph; }
+      return [pw, ph];
+    }
+    let renderer = null;
+    fitCanvas();
+    view.appendChild(canvas);
+    renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
     renderer.setClearColor(0x1b1e23);
     renderer.localClippingEnabled = true;
-    view.appendChild(renderer.domElement);
+    performance.mark('replay:context');
     const scene = new THREE.Scene();
     const tb = meta.task_box;
     const ctr = new THREE.Vector3((tb.min[0] + tb.max[0]) / 2, (tb.min[1] + tb.max[1]) / 2, (tb.min[2] + tb.max[2]) / 2);
     const span = Math.max(tb.max[0] - tb.min[0], tb.max[1] - tb.min[1], 4);
     const camera = new THREE.PerspectiveCamera(45, 1, 0.05, 20 * span);
     camera.up.set(0, 0, 1);
-    const controls = new THREE.OrbitControls(camera, renderer.domElement);
+    const controls = new THREE.OrbitControls(camera, canvas);
     function view3d() { camera.position.set(ctr.x - 0.5 * span, ctr.y - 1.0 * span, ctr.z + 1.0 * span); controls.target.copy(ctr); controls.update(); }
     function viewTop() { camera.position.set(ctr.x, ctr.y - 1e-3 * span, ctr.z + 1.45 * span); controls.target.copy(ctr); controls.update(); }
     view3d();
+    // The section: one plane on every material but the task box's outline (which stays as the frame
+    // of reference); the voxel and truth shaders compare the same height themselves.
     const clipPlane = new THREE.Plane(new THREE.Vector3(0, 0, -1), 1e9);
     const clip = [clipPlane];
 
-    // Scene box.
+    // Scene box (a plane that never cuts keeps its program the same as the clipped lines').
     const boxGeo = new THREE.BoxBufferGeometry(tb.max[0] - tb.min[0], tb.max[1] - tb.min[1], tb.max[2] - tb.min[2]);
-    const boxLines = new THREE.LineSegments(new THREE.EdgesGeometry(boxGeo), new THREE.LineBasicMaterial({ color: 0x556070 }));
+    const boxLines = new THREE.LineSegments(new THREE.EdgesGeometry(boxGeo),
+                                            new THREE.LineBasicMaterial({ color: 0x556070, clippingPlanes: [new THREE.Plane(new THREE.Vector3(0, 0, -1), 1e9)] }));
     boxLines.position.copy(ctr);
     scene.add(boxLines);
 
@@ -193,22 +261,7 @@
     const truth = truthPoints(d.truth);
     truth.renderOrder = 2;
     scene.add(truth);
-    let total = 0;
-    for (const a of d.added) total += a.length;
-    const cells = new Uint32Array(total), spans = new Float32Array(2 * total);
-    const addedUpTo = new Uint32Array(n), removedUpTo = new Uint32Array(n);
-    const live = new Map();
-    let k = 0, removedCount = 0;
-    const anyRemoved = d.removed.some((a) => a.length > 0);
-    for (let f = 0; f < n; ++f) {
-      for (const c of d.removed[f]) {
-        const inst = live.get(c);
-        if (inst !== undefined) { spans[2 * inst + 1] = f; live.delete(c); ++removedCount; }
-      }
-      for (const c of d.added[f]) { cells[k] = c; spans[2 * k] = f; spans[2 * k + 1] = 1e9; if (anyRemoved) live.set(c, k); ++k; }
-      addedUpTo[f] = k; removedUpTo[f] = removedCount;
-    }
-    const known = voxelMesh(cells, spans, { opacity: 1, byHeight: true });
+    const known = voxelMesh(hist.cells, hist.spans, { opacity: 1, byHeight: true });
     scene.add(known);
 
     // Trajectory coloured by speed.
@@ -221,12 +274,15 @@
     tg.setAttribute('color', new THREE.BufferAttribute(tcol, 3));
     const traj = new THREE.Line(tg, new THREE.LineBasicMaterial({ vertexColors: THREE.VertexColors, clippingPlanes: clip }));
     traj.frustumCulled = false;
+    traj.layers.enable(LAYERS.trajectory);
     scene.add(traj);
 
     // Vehicle and camera frustum.
     const vehicle = new THREE.Group();
-    vehicle.add(new THREE.Mesh(new THREE.SphereBufferGeometry(Math.max(0.1, meta.vehicle_radius), 16, 12),
-                               new THREE.MeshBasicMaterial({ color: 0xff8c1a })));
+    const body = new THREE.Mesh(new THREE.SphereBufferGeometry(Math.max(0.1, meta.vehicle_radius), 16, 12),
+                                new THREE.MeshBasicMaterial({ color: 0xff8c1a, clippingPlanes: clip }));
+    body.layers.enable(LAYERS.vehicle);
+    vehicle.add(body);
     const R = meta.sensor.range, th = Math.tan(meta.sensor.hfov_deg * Math.PI / 360), tv = Math.tan(meta.sensor.vfov_deg * Math.PI / 360);
     const fx = R / Math.sqrt(1 + th * th + tv * tv);
     const corners = [[fx, fx * th, fx * tv], [fx, -fx * th, fx * tv], [fx, -fx * th, -fx * tv], [fx, fx * th, -fx * tv]];
@@ -234,7 +290,9 @@
     for (let i = 0; i < 4; ++i) { fv.push(0, 0, 0, ...corners[i], ...corners[i], ...corners[(i + 1) % 4]); }
     const fg = new THREE.BufferGeometry();
     fg.setAttribute('position', new THREE.Float32BufferAttribute(fv, 3));
-    vehicle.add(new THREE.LineSegments(fg, new THREE.LineBasicMaterial({ color: 0xffd080 })));
+    const frustum = new THREE.LineSegments(fg, new THREE.LineBasicMaterial({ color: 0xffd080, clippingPlanes: clip }));
+    frustum.layers.enable(LAYERS.frustum);
+    vehicle.add(frustum);
     scene.add(vehicle);
 
     // Goals: built (cyan) and failed (red); the current one ringed.
@@ -246,10 +304,10 @@
     const goals = new THREE.Points(gg, new THREE.PointsMaterial({ size: 0.18, vertexColors: THREE.VertexColors, clippingPlanes: clip }));
     goals.frustumCulled = false;
     scene.add(goals);
-    const ring = new THREE.Mesh(new THREE.TorusBufferGeometry(0.35, 0.04, 8, 32), new THREE.MeshBasicMaterial({ color: 0x40e0ff }));
+    const ring = new THREE.Mesh(new THREE.TorusBufferGeometry(0.35, 0.04, 8, 32), new THREE.MeshBasicMaterial({ color: 0x40e0ff, clippingPlanes: clip }));
     scene.add(ring);
 
-    // Skeleton graph and regions (SCOPE).
+    // Skeleton graph and regions (SCOPE): a snapshot is decoded and built when it is shown.
     const graph = new THREE.Group();
     scene.add(graph);
     let shownGraph = -2;
@@ -258,37 +316,32 @@
       shownGraph = gi;
       for (const c of graph.children.slice()) { graph.remove(c); c.geometry.dispose(); c.material.dispose(); }
       api.graphNodes = 0;
-      if (gi < 0) { text($('legend'), ''); return; }
-      const g = d.graphs[gi], m = g.nodes.length;
-      const p = new Float32Array(3 * m), col = new Float32Array(3 * m);
-      const regions = new Set();
-      let act = 0;
+      $('legend').replaceChildren();
+      if (gi < 0) return;
+      const g = decodeGraph(d, gi), m = g.nodes.length;
+      const p = new Float32Array(3 * m), col = new Float32Array(3 * m), ai = [];
       for (let i = 0; i < m; ++i) {
         centre(g.nodes[i], p, 3 * i);
         const c = new THREE.Color(g.tags[i] ? palette[(g.tags[i] - 1) % palette.length] : 0x8a94a6);
         col[3 * i] = c.r; col[3 * i + 1] = c.g; col[3 * i + 2] = c.b;
-        if (g.tags[i]) { ++act; regions.add(g.tags[i]); }
+        if (g.tags[i]) ai.push(i);
       }
-      const ng = new THREE.BufferGeometry();
-      ng.setAttribute('position', new THREE.BufferAttribute(p, 3));
-      ng.setAttribute('color', new THREE.BufferAttribute(col, 3));
-      graph.add(new THREE.Points(ng, new THREE.PointsMaterial({ size: 0.2, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
+      const geo = (index) => {
+        const b = new THREE.BufferGeometry();
+        b.setAttribute('position', new THREE.BufferAttribute(p, 3));
+        b.setAttribute('color', new THREE.BufferAttribute(col, 3));
+        if (index) b.setIndex(index);
+        return b;
+      };
+      graph.add(new THREE.Points(geo(null), new THREE.PointsMaterial({ size: 0.2, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
       // Activated nodes again, larger: the regions are what SCOPE chose its target among.
-      const ai = [];
-      for (let i = 0; i < m; ++i) if (g.tags[i]) ai.push(i);
-      const ag = new THREE.BufferGeometry();
-      ag.setAttribute('position', new THREE.BufferAttribute(p, 3));
-      ag.setAttribute('color', new THREE.BufferAttribute(col, 3));
-      ag.setIndex(ai);
-      graph.add(new THREE.Points(ag, new THREE.PointsMaterial({ size: 0.55, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
-      const eg = new THREE.BufferGeometry();
-      eg.setAttribute('position', new THREE.BufferAttribute(p, 3));
-      eg.setIndex(new THREE.BufferAttribute(g.edges, 1));
-      graph.add(new THREE.LineSegments(eg, new THREE.LineBasicMaterial({ color: 0x7f9fff, transparent: true, opacity: 0.55, clippingPlanes: clip })));
+      graph.add(new THREE.Points(geo(ai), new THREE.PointsMaterial({ size: 0.55, vertexColors: THREE.VertexColors, clippingPlanes: clip })));
+      graph.add(new THREE.LineSegments(geo(new THREE.BufferAttribute(g.edges, 1)),
+                                       new THREE.LineBasicMaterial({ color: 0x7f9fff, transparent: true, opacity: 0.55, clippingPlanes: clip })));
       for (const c of graph.children) c.frustumCulled = false;
       api.graphNodes = m;
-      text($('legend'), 'skeleton at iteration ' + g.iteration + ': ' + m + ' nodes, ' + g.edges.length / 2 + ' edges, ' + act +
-           ' activated in ' + regions.size + ' regions (activated nodes coloured by region, others grey)');
+      api.regions = g.regions.length;
+      regionLegend(g, ai.length);
     }
     function graphAt(f) {
       let lo = 0, hi = d.graphs.length - 1, best = -1;
@@ -325,7 +378,7 @@
       simT = n ? d.t[frame] : 0;
       slider.value = String(frame);
       known.material.uniforms.frame.value = frame;
-      known.geometry.maxInstancedCount = n ? addedUpTo[frame] : 0;
+      known.geometry.maxInstancedCount = n ? hist.addedUpTo[frame] : 0;
       tg.setDrawRange(0, frame + 1);
       const px = d.pos[3 * frame], py = d.pos[3 * frame + 1], pz = d.pos[3 * frame + 2];
       vehicle.position.set(px, py, pz);
@@ -336,7 +389,7 @@
       ring.visible = ng > 0 && $('show-goals').checked;
       if (ng > 0) ring.position.set(...d.goals[ng - 1].p);
       showGraph($('show-graph').checked ? graphAt(frame) : -1);
-      const drawn = n ? addedUpTo[frame] - removedUpTo[frame] : 0;
+      const drawn = n ? hist.addedUpTo[frame] - hist.removedUpTo[frame] : 0;
       api.frame = frame; api.voxelsDrawn = drawn; api.vehicle = [px, py, pz];
       text($('clock'), 't = ' + simT.toFixed(1) + ' / ' + tEnd.toFixed(1) + ' s');
       text($('status'), 'frame ' + frame + ' of ' + n + ' \u00b7 voxels drawn ' + drawn + ' \u00b7 speed ' + (n ? d.speed[frame] : 0).toFixed(2) +
@@ -372,31 +425,53 @@
     const zs = $('section-z');
     zs.min = String(G.origin[2]); zs.max = String(G.origin[2] + res * G.dims[2]); zs.step = String(res);
     // Ceilings above the task box would hide the view: the section starts at its top.
+    let clipZ = zHi;
     zs.value = String(zHi);
     $('section').checked = true;
     function section() {
-      const on = $('section').checked, z = +zs.value;
-      const c = on ? z : 1e9;
+      const on = $('section').checked, c = on ? clipZ : 1e9;
       known.material.uniforms.clipZ.value = c; truth.material.uniforms.clipZ.value = c;
       clipPlane.constant = c;
-      text($('section-label'), on ? 'z \u2264 ' + z.toFixed(2) + ' m' : 'off');
+      text($('section-label'), on ? 'z \u2264 ' + clipZ.toFixed(2) + ' m' : 'off');
       redraw();
     }
     $('section').addEventListener('change', section);
-    zs.addEventListener('input', section);
+    zs.addEventListener('input', () => { clipZ = +zs.value; section(); });
     section();
     $('view-top').addEventListener('click', () => { follow = false; viewTop(); });
     $('view-3d').addEventListener('click', () => { follow = false; view3d(); });
     $('view-follow').addEventListener('click', () => { follow = true; setFrame(frame); });
-    api.section = (z) => { $('section').checked = z !== null; if (z !== null) zs.value = String(z); section(); };
-    api.view = (v) => (v === 'top' ? viewTop() : view3d());
+    // The section at any height (the slider's steps are the grid's), or off for null.
+    api.section = (z) => { $('section').checked = z !== null; if (z !== null) { clipZ = +z; zs.value = String(z); } section(); };
+    api.view = (v) => { follow = v === 'follow'; if (follow) setFrame(frame); else (v === 'top' ? viewTop() : view3d()); };
+    api.vehicleRadius = Math.max(0.1, meta.vehicle_radius);
+    api.trajectoryZ = [Infinity, -Infinity];
+    for (let i = 0; i < n; ++i) api.trajectoryZ = [Math.min(api.trajectoryZ[0], d.pos[3 * i + 2]), Math.max(api.trajectoryZ[1], d.pos[3 * i + 2])];
+    // Pixels one part (LAYERS) covers when drawn alone from the current camera, section included.
+    api.pixels = (part) => {
+      const target = new THREE.WebGLRenderTarget(canvas.width, canvas.height), saved = camera.layers.mask;
+      const px = new Uint8Array(4 * canvas.width * canvas.height);
+      camera.layers.set(LAYERS[part]);
+      renderer.setClearColor(0x000000, 0);
+      renderer.setRenderTarget(target);
+      renderer.clear();
+      renderer.render(scene, camera);
+      renderer.readRenderTargetPixels(target, 0, 0, canvas.width, canvas.height, px);
+      renderer.setRenderTarget(null);
+      renderer.setClearColor(0x1b1e23, 1);
+      camera.layers.mask = saved;
+      target.dispose();
+      let count = 0;
+      for (let i = 3; i < px.length; i += 4) if (px[i] > 0) ++count;
+      redraw();
+      return count;
+    };
 
     function resize() {
-      const w = view.clientWidth, h = view.clientHeight;
-      renderer.setSize(w, h);
-      camera.aspect = w / Math.max(1, h);
+      const [pw, ph] = fitCanvas();
+      camera.aspect = pw / Math.max(1, ph);
       camera.updateProjectionMatrix();
-      truth.material.uniforms.scale.value = res * h * renderer.getPixelRatio() / (2 * Math.tan(camera.fov * Math.PI / 360));
+      truth.material.uniforms.scale.value = res * ph / (2 * Math.tan(camera.fov * Math.PI / 360));
     }
     window.addEventListener('resize', resize);
     resize();
@@ -419,21 +494,63 @@
     controls.addEventListener('change', redraw);
     window.addEventListener('resize', redraw);
     setFrame(0);
+    performance.mark('replay:built');
     renderer.render(scene, camera);
+    // Reading a pixel waits until the frame is drawn: the mark is the first frame's, not its order's.
+    renderer.getContext().readPixels(0, 0, 1, 1, 6408, 5121, new Uint8Array(4));
+    performance.mark('replay:first-frame');
+  }
+
+  // The regions of a snapshot, most isolated first: what SCOPE weighed when it chose a target.
+  function regionLegend(g, activated) {
+    const box = $('legend'), head = document.createElement('div');
+    text(head, 'skeleton at iteration ' + g.iteration + ': ' + g.nodes.length + ' nodes, ' + g.edges.length / 2 + ' edges, ' +
+         activated + ' activated in ' + g.regions.length + ' regions (activated nodes coloured by region, others grey)');
+    box.appendChild(head);
+    if (!g.regions.length) return;
+    const order = g.regions.map((r, i) => i).sort((a, b) => g.regions[b].sIso - g.regions[a].sIso || a - b);
+    const table = document.createElement('table');
+    const row = (cells, colour) => {
+      const tr = document.createElement('tr');
+      cells.forEach((c, k) => {
+        const td = document.createElement('td');
+        if (k === 0 && colour !== undefined) {
+          const sw = document.createElement('span');
+          sw.className = 'swatch';
+          sw.style.background = '#' + colour.toString(16).padStart(6, '0');
+          td.appendChild(sw);
+        }
+        td.appendChild(document.createTextNode(c));
+        tr.appendChild(td);
+      });
+      table.appendChild(tr);
+    };
+    row(['region', 'nodes', 'N_ext', 'S_iso']);
+    const shown = order.slice(0, 20);
+    for (const i of shown) row([String(i + 1), String(g.regions[i].nodes), String(g.regions[i].nExt), g.regions[i].sIso.toFixed(3)], palette[i % palette.length]);
+    if (order.length > shown.length) row(['+' + (order.length - shown.length) + ' more', '', '', '']);
+    box.appendChild(table);
+  }
+
+  function markAt(name) {
+    const m = performance.getEntriesByName(name, 'mark');
+    return m.length ? Math.round(m[m.length - 1].startTime) : null;
   }
 
   async function main() {
     infoRows();
-    const t1 = performance.now();
-    const d = decode(await inflate(b64($('replay-data').textContent)));
-    const t2 = performance.now();
+    const raw = await inflate(b64($('replay-data').textContent));
+    performance.mark('replay:inflated');
+    const d = decode(raw);
+    performance.mark('replay:decoded');
     build(d);
-    api.decodeMs = t2 - t1;
-    api.buildMs = performance.now() - t2;
     api.frames = d.t.length;
     api.truthVoxels = d.truth.length;
     api.graphs = d.graphs.length;
-    api.loadMs = performance.now() - t0;
+    // Milliseconds from the navigation's start (performance marks, also in the browser's profiler).
+    api.timing = {};
+    for (const k of ['start', 'inflated', 'decoded', 'context', 'built', 'first-frame']) api.timing[k] = markAt('replay:' + k);
+    api.loadMs = api.timing['first-frame'];
     api.ready = true;
     document.body.dataset.ready = '1';
   }

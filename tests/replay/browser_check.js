@@ -1,6 +1,8 @@
 /* Renders a replay.html in headless Chromium (Debian's, WebGL through SwiftShader) and checks it:
    no console error, no request beyond the page's own file, a canvas that is not blank, a slider
-   that changes the voxels drawn and the vehicle's position, the problem name shown as text.
+   that changes the voxels drawn and the vehicle's position, a section view that hides the vehicle
+   and the trajectory below their height (pixels of each drawn alone), the problem name shown as
+   text. Prints the page's time to its first frame (performance marks), which it does not judge.
    usage: node browser_check.js REPLAY_HTML SCREENSHOT_PREFIX EXPECTED_PROBLEM_NAME
    Prints one JSON line of measurements; exit 0 when every check passed. */
 'use strict';
@@ -77,7 +79,7 @@ async function main() {
   await page.goto(pageUrl);
   await page.waitForFunction(() => window.replay && (window.replay.ready || document.getElementById('error').textContent), null, { timeout: 120000 });
   const openMs = Date.now() - tNav;
-  const st = await page.evaluate(() => ({ ready: window.replay.ready, frames: window.replay.frames, loadMs: window.replay.loadMs,
+  const st = await page.evaluate(() => ({ ready: window.replay.ready, frames: window.replay.frames, timing: window.replay.timing,
                                             title: document.title, shownName: document.getElementById('title').textContent,
                                             scripts: document.scripts.length, error: document.getElementById('error').textContent }));
   check(st.ready, 'page ready (' + st.error + ')');
@@ -96,8 +98,24 @@ async function main() {
   const shotEarly = await page.locator('#view canvas').screenshot({ path: shotPrefix + '_early.png' });
   await page.keyboard.press('End');
   const late = await state();
+  const legend = await page.evaluate(() => ({ regions: window.replay.regions || 0, rows: document.querySelectorAll('#legend tr').length }));
+  check(legend.regions > 0 && legend.rows === 1 + Math.min(20, legend.regions) + (legend.regions > 20 ? 1 : 0),
+        'the legend lists the regions of the last snapshot: ' + JSON.stringify(legend));
   await page.waitForTimeout(300);
   const shotLate = await page.locator('#view canvas').screenshot({ path: shotPrefix + '.png' });
+  // The section hides what is above it: each part drawn alone, from a view that follows the vehicle.
+  await page.evaluate(() => window.replay.view('follow'));
+  const clip = await page.evaluate(() => {
+    const r = window.replay, z = r.vehicle[2], rad = r.vehicleRadius;
+    const at = (h) => { r.section(h); return { z: h, vehicle: r.pixels('vehicle'), frustum: r.pixels('frustum'), trajectory: r.pixels('trajectory') }; };
+    return { above: at(Math.max(z + rad, r.trajectoryZ[1]) + 0.05), belowVehicle: at(z - rad - 0.05),
+             belowFlight: at(Math.min(z - rad, r.trajectoryZ[0]) - 0.05) };
+  });
+  check(clip.above.vehicle > 0 && clip.above.frustum > 0 && clip.above.trajectory > 0, 'vehicle, frustum and trajectory drawn below the section: ' + JSON.stringify(clip.above));
+  check(clip.belowVehicle.vehicle === 0, 'a section below the vehicle hides it: ' + JSON.stringify(clip.belowVehicle));
+  check(clip.belowVehicle.frustum < clip.above.frustum, 'a section below the vehicle cuts its frustum: ' + JSON.stringify(clip.belowVehicle));
+  check(clip.belowFlight.trajectory === 0 && clip.belowFlight.vehicle === 0, 'a section below the flight hides the trajectory: ' + JSON.stringify(clip.belowFlight));
+  await page.evaluate(() => window.replay.view('3d'));
   await page.check('#section');
   await page.evaluate(() => window.replay.section(1.2));
   await page.waitForTimeout(300);
@@ -112,7 +130,10 @@ async function main() {
   fs.rmSync(userData, { recursive: true, force: true });
   check(errors.length === 0, 'no console errors: ' + JSON.stringify(errors));
   check(requests.length === 0, 'no request beyond the page: ' + JSON.stringify(requests));
-  console.log(JSON.stringify({ openMs, loadMs: Math.round(st.loadMs), frames: st.frames, early, late, canvas: b2, totalMs: Date.now() - t0, failures }));
+  const tm = st.timing || {};
+  console.log('time to first frame ' + tm['first-frame'] + ' ms from navigation start (script ' + tm.start + ', inflated ' + tm.inflated +
+              ', decoded ' + tm.decoded + ', WebGL context ' + tm.context + ', scene built ' + tm.built + '), load average ' + os.loadavg()[0].toFixed(1));
+  console.log(JSON.stringify({ openMs, timing: st.timing, frames: st.frames, early, late, clip, canvas: b2, totalMs: Date.now() - t0, failures }));
   process.exit(failures.length ? 1 : 0);
 }
 main().catch((e) => { console.error(e); process.exit(2); });
