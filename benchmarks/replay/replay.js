@@ -211,6 +211,19 @@
     text($('title'), meta.problem + ' \u00b7 ' + meta.planner);
   }
 
+  // Multisampling is free on a GPU, but a software renderer (SwiftShader, llvmpipe) spends a third of
+  // the first frame on it: a probe context asks which renderer draws, then gives its resources back.
+  function softwareRenderer() {
+    const gl = document.createElement('canvas').getContext('webgl');
+    if (!gl) return false;
+    const info = gl.getExtension('WEBGL_debug_renderer_info');
+    const name = String(gl.getParameter(info ? info.UNMASKED_RENDERER_WEBGL : gl.RENDERER));
+    const lose = gl.getExtension('WEBGL_lose_context');
+    if (lose) lose.loseContext();
+    api.renderer = name;
+    return /swiftshader|llvmpipe|softpipe|software/i.test(name);
+  }
+
   // The vehicle's body, its frustum and the trajectory are also on layers of their own: api.pixels()
   // renders one of them alone, so that a test can see what the section view leaves of it.
   const LAYERS = { vehicle: 1, frustum: 2, trajectory: 3 };
@@ -231,7 +244,7 @@
     let renderer = null;
     fitCanvas();
     view.appendChild(canvas);
-    renderer = new THREE.WebGLRenderer({ canvas, antialias: true });
+    renderer = new THREE.WebGLRenderer({ canvas, antialias: !softwareRenderer() });
     renderer.setClearColor(0x1b1e23);
     renderer.localClippingEnabled = true;
     performance.mark('replay:context');
@@ -316,6 +329,7 @@
       shownGraph = gi;
       for (const c of graph.children.slice()) { graph.remove(c); c.geometry.dispose(); c.material.dispose(); }
       api.graphNodes = 0;
+      api.regions = 0;
       $('legend').replaceChildren();
       if (gi < 0) return;
       const g = decodeGraph(d, gi), m = g.nodes.length;
@@ -547,6 +561,7 @@
     api.frames = d.t.length;
     api.truthVoxels = d.truth.length;
     api.graphs = d.graphs.length;
+    api.snapshotFrames = d.graphs.map((g) => g.frame);
     // Milliseconds from the navigation's start (performance marks, also in the browser's profiler).
     api.timing = {};
     for (const k of ['start', 'inflated', 'decoded', 'context', 'built', 'first-frame']) api.timing[k] = markAt('replay:' + k);

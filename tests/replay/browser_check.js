@@ -98,9 +98,18 @@ async function main() {
   const shotEarly = await page.locator('#view canvas').screenshot({ path: shotPrefix + '_early.png' });
   await page.keyboard.press('End');
   const late = await state();
-  const legend = await page.evaluate(() => ({ regions: window.replay.regions || 0, rows: document.querySelectorAll('#legend tr').length }));
+  // The region legend at the first skeleton snapshot with regions (SCOPE records one every few iterations).
+  const legend = await page.evaluate(() => {
+    const r = window.replay;
+    for (const f of r.snapshotFrames) {
+      r.setFrame(f);
+      if (r.regions > 0) return { frame: f, regions: r.regions, rows: document.querySelectorAll('#legend tr').length };
+    }
+    return { regions: 0, snapshots: r.snapshotFrames.length };
+  });
   check(legend.regions > 0 && legend.rows === 1 + Math.min(20, legend.regions) + (legend.regions > 20 ? 1 : 0),
-        'the legend lists the regions of the last snapshot: ' + JSON.stringify(legend));
+        'the legend lists the regions of a snapshot: ' + JSON.stringify(legend));
+  await page.evaluate((f) => window.replay.setFrame(f), late.frame);
   await page.waitForTimeout(300);
   const shotLate = await page.locator('#view canvas').screenshot({ path: shotPrefix + '.png' });
   // The section hides what is above it: each part drawn alone, from a view that follows the vehicle.
@@ -133,7 +142,7 @@ async function main() {
   const tm = st.timing || {};
   console.log('time to first frame ' + tm['first-frame'] + ' ms from navigation start (script ' + tm.start + ', inflated ' + tm.inflated +
               ', decoded ' + tm.decoded + ', WebGL context ' + tm.context + ', scene built ' + tm.built + '), load average ' + os.loadavg()[0].toFixed(1));
-  console.log(JSON.stringify({ openMs, timing: st.timing, frames: st.frames, early, late, clip, canvas: b2, totalMs: Date.now() - t0, failures }));
+  console.log(JSON.stringify({ openMs, timing: st.timing, frames: st.frames, early, late, clip, legend, canvas: b2, totalMs: Date.now() - t0, failures }));
   process.exit(failures.length ? 1 : 0);
 }
 main().catch((e) => { console.error(e); process.exit(2); });
