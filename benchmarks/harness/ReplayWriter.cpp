@@ -198,7 +198,7 @@ namespace ompl_scope
             const GridGeometry &g = sim.map().geometry();
             const auto s = scriptJsonString;
             std::ostringstream o;
-            o << "{\"format\": 1, \"problem\": " << s(info.problem) << ", \"planner\": " << s(info.planner)
+            o << "{\"format\": 2, \"problem\": " << s(info.problem) << ", \"planner\": " << s(info.planner)
               << ", \"seed\": " << info.seed << ", \"deterministic\": " << (info.deterministic ? "true" : "false")
               << ", \"scene\": " << s(sim.scene().name) << ",\n \"params\": {";
             bool first = true;

@@ -185,8 +185,22 @@ TEST(ReplayRecorder, EncodedRunDecodesToTheFinalMap)
     const auto truth = in.indexSet();
     ASSERT_FALSE(truth.empty());
     const GridGeometry &g = sim.map().geometry();
+    const Box3 &box = sim.problem().task_box;
     for (std::uint32_t i : truth)
-        ASSERT_TRUE(sim.scene().truth->occupied(g.cellOfIndex(i)));
+    {
+        const Cell c = g.cellOfIndex(i);
+        ASSERT_TRUE(sim.scene().truth->occupied(c));
+        // A face the flight can see: a free neighbour inside the task box.
+        bool faces = false;
+        for (int a = 0; a < 3; ++a)
+            for (int s : {-1, 1})
+            {
+                Cell k = c;
+                k[a] += s;
+                faces = faces || (!sim.scene().truth->occupied(k) && box.contains(g.center(k)));
+            }
+        ASSERT_TRUE(faces) << "cell " << i;
+    }
     const std::size_t n = in.u();
     ASSERT_EQ(n, r.trajectory.size());
     std::set<std::uint32_t> occ;
