@@ -22,15 +22,14 @@ namespace ompl_scope
       , radius_(radius)
       , config_(config)
       , flag_(map.geometry().size(), 0)
-      , label_(map.geometry().size(), -1)
-      , seen_(map.geometry().size(), 0)
+      , label_(map.geometry().dims, -1)
     {
     }
 
     void FrontierManager::reset()
     {
         std::fill(flag_.begin(), flag_.end(), 0);
-        std::fill(label_.begin(), label_.end(), -1);
+        label_.reset();
         nFrontier_ = 0;
         clusters_.clear();
         removed_.clear();
@@ -120,21 +119,21 @@ namespace ompl_scope
                 if (!g.inside(n))
                     continue;
                 const std::size_t j = g.index(n);
-                if (seen_[j])
+                if (flag_[j] & kSeen)
                     continue;
-                seen_[j] = 1;
                 seenList_.push_back(j);
                 const std::uint8_t f = computeFlag(n) ? 1 : 0;
-                if (f != flag_[j])
+                const bool flip = f != flag_[j];
+                flag_[j] = f | kSeen;
+                if (flip)
                 {
-                    flag_[j] = f;
                     nFrontier_ += f ? 1 : -1;
                     dirty.push_back(j);
                 }
             }
         }
         for (std::size_t j : seenList_)
-            seen_[j] = 0;
+            flag_[j] &= ~kSeen;
         return dirty;
     }
 
@@ -145,8 +144,8 @@ namespace ompl_scope
         std::unordered_set<int> groups;
         auto ownerGroup = [&](std::size_t j)
         {
-            if (label_[j] >= 0)
-                groups.insert(groupOf_.at(label_[j]));
+            if (label_.get(j) >= 0)
+                groups.insert(groupOf_.at(label_.get(j)));
         };
         for (std::size_t j : dirty)
         {
@@ -178,7 +177,7 @@ namespace ompl_scope
             {
                 for (std::size_t j : it->cells)
                 {
-                    label_[j] = -1;
+                    label_.set(j, -1);
                     if (flag_[j])
                         seeds.push_back(j);
                 }
@@ -190,7 +189,7 @@ namespace ompl_scope
                 ++it;
         }
         for (std::size_t j : dirty)
-            if (flag_[j] && label_[j] < 0)
+            if (flag_[j] && label_.get(j) < 0)
                 seeds.push_back(j);
         return seeds;
     }
@@ -203,10 +202,10 @@ namespace ompl_scope
         std::vector<FrontierCluster> fresh;
         for (std::size_t s : seeds)
         {
-            if (!flag_[s] || label_[s] != -1)
+            if (!flag_[s] || label_.get(s) != -1)
                 continue;
             std::vector<std::size_t> comp{s}, stack{s};
-            label_[s] = kVisiting;
+            label_.set(s, kVisiting);
             while (!stack.empty())
             {
                 const Cell c = g.cellOfIndex(stack.back());
@@ -219,9 +218,9 @@ namespace ompl_scope
                             if (!g.inside(n))
                                 continue;
                             const std::size_t j = g.index(n);
-                            if (flag_[j] && label_[j] == -1)
+                            if (flag_[j] && label_.get(j) == -1)
                             {
-                                label_[j] = kVisiting;
+                                label_.set(j, kVisiting);
                                 comp.push_back(j);
                                 stack.push_back(j);
                             }
@@ -230,7 +229,7 @@ namespace ompl_scope
             if ((int)comp.size() < config_.min_cluster_size)
             {
                 for (std::size_t j : comp)
-                    label_[j] = -1;
+                    label_.set(j, -1);
                 continue;
             }
             const int group = nextGroup_++;
@@ -268,7 +267,7 @@ namespace ompl_scope
                 added_.push_back(c.id);
             }
             for (std::size_t j : c.cells)
-                label_[j] = c.id;
+                label_.set(j, c.id);
             groupOf_[c.id] = c.group;
             clusters_.push_back(std::move(c));
         }

@@ -3,6 +3,7 @@
 
 #include "ompl_scope/mapping/ExplorationMap.h"
 #include "ompl_scope/sensing/DepthCamera.h"
+#include "ompl_scope/world/SparseCellArray.h"
 
 #include <unordered_map>
 #include <unordered_set>
@@ -136,9 +137,12 @@ namespace ompl_scope
         double radius_;
         FrontierConfig config_;
         std::vector<std::uint8_t> flag_;
-        std::vector<int> label_;             // cluster id per cell, -1 when unclustered
-        std::vector<std::uint8_t> seen_;     // cells already re-flagged in this update (all 0 between updates)
-        std::vector<std::size_t> seenList_;  // the cells seen_ marks, to clear them
+        // Frontier flag per cell (bit 0); bit kSeen marks the cells already re-flagged in this update
+        // (clear between updates), which saves a second per-cell array.
+        static constexpr std::uint8_t kSeen = 2;
+        SparseCellArray<int> label_;         // cluster id per cell, -1 when unclustered: sparse, as
+                                             // only frontier cells hold one
+        std::vector<std::size_t> seenList_;  // the cells marked kSeen, to clear them
         std::size_t nFrontier_{0};
         std::vector<FrontierCluster> clusters_;
         std::vector<int> removed_, added_;
