@@ -4,20 +4,56 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ompl_scope
 {
-    /** DynamicEDT3D whose grid can be moved onto a larger box without losing its state. */
+    /** DynamicEDT3D whose grid can be moved onto a larger box without losing its state, and whose
+        columns (the z runs of one x, y) far from every free cell all point to one shared column of
+        settled obstacles. */
     class EsdfGrid : public DynamicEDT3D
     {
     public:
         explicit EsdfGrid(int maxDistSquared) : DynamicEDT3D(maxDistSquared) {}
 
+        ~EsdfGrid()
+        {
+            // The base class deletes every column; the shared one is deleted here, once.
+            for (int x = 0; data && x < sizeX; ++x)
+                for (int y = 0; y < sizeY; ++y)
+                    if (data[x][y] == settled_)
+                    {
+                        data[x][y] = nullptr;
+                        gridMap[x][y] = nullptr;
+                    }
+            delete[] settled_;
+            delete[] settledMap_;
+        }
+
+        /** True when column x, y has its own cells (it is near a cell that has been free). */
+        bool materialised(int x, int y) const { return data[x][y] != settled_; }
+
+        /** Gives column x, y its own cells, settled obstacles (each its own obstacle). */
+        void materialise(int x, int y)
+        {
+            if (materialised(x, y))
+                return;
+            data[x][y] = new dataCell[sizeZ];
+            gridMap[x][y] = new bool[sizeZ];
+            for (int z = 0; z < sizeZ; ++z)
+            {
+                data[x][y][z] = settledCell(x, y, z);
+                gridMap[x][y][z] = true;
+            }
+        }
+
         /** Re-allocates the grid as n cells with the old grid's cell 0 at off (>= 0), moving the
-            old cells over one column at a time (freed as they go) and making every new cell a
-            settled obstacle, the state initializeMap gives an obstacle with no free neighbour. */
+            old own columns over one at a time (freed as they go); every other column is shared. */
         void regrid(const Cell &n, const Cell &off)
         {
+            dataCell *oldSettled = settled_;
+            bool *oldSettledMap = settledMap_;
+            makeShared(n.z());
             dataCell ***nd = new dataCell **[n.x()];
             bool ***ng = new bool **[n.x()];
             for (int x = 0; x < n.x(); ++x)
@@ -28,16 +64,18 @@ namespace ompl_scope
                 const bool oldX = data && xo >= 0 && xo < sizeX;
                 for (int y = 0; y < n.y(); ++y)
                 {
+                    nd[x][y] = settled_;
+                    ng[x][y] = settledMap_;
+                    const int yo = y - off.y();
+                    if (!oldX || yo < 0 || yo >= sizeY || data[xo][yo] == oldSettled)
+                        continue;
                     nd[x][y] = new dataCell[n.z()];
                     ng[x][y] = new bool[n.z()];
                     for (int z = 0; z < n.z(); ++z)
                     {
-                        nd[x][y][z] = dataCell{0.0f, x, y, z, 0, (char)fwProcessed, false};
+                        nd[x][y][z] = settledCell(x, y, z);
                         ng[x][y][z] = true;
                     }
-                    const int yo = y - off.y();
-                    if (!oldX || yo < 0 || yo >= sizeY)
-                        continue;
                     for (int zo = 0; zo < sizeZ; ++zo)
                     {
                         dataCell c = data[xo][yo][zo];
@@ -61,6 +99,8 @@ namespace ompl_scope
             }
             delete[] data;
             delete[] gridMap;
+            delete[] oldSettled;
+            delete[] oldSettledMap;
             data = nd;
             gridMap = ng;
             sizeX = n.x();
@@ -70,6 +110,55 @@ namespace ompl_scope
             sizeYm1 = sizeY - 1;
             sizeZm1 = sizeZ - 1;
         }
+
+        /** After initializeMap: shares every column with no free cell in its 3 x 3 neighbourhood. */
+        void compact()
+        {
+            makeShared(sizeZ);
+            std::vector<char> freeCol((std::size_t)sizeX * sizeY, 0);
+            for (int x = 0; x < sizeX; ++x)
+                for (int y = 0; y < sizeY; ++y)
+                    for (int z = 0; z < sizeZ && !freeCol[x * sizeY + y]; ++z)
+                        freeCol[x * sizeY + y] = !gridMap[x][y][z];
+            for (int x = 0; x < sizeX; ++x)
+                for (int y = 0; y < sizeY; ++y)
+                {
+                    bool near = false;
+                    for (int i = std::max(0, x - 1); i <= std::min(sizeXm1, x + 1); ++i)
+                        for (int j = std::max(0, y - 1); j <= std::min(sizeYm1, y + 1); ++j)
+                            near = near || freeCol[i * sizeY + j];
+                    if (near)
+                        continue;
+                    delete[] data[x][y];
+                    delete[] gridMap[x][y];
+                    data[x][y] = settled_;
+                    gridMap[x][y] = settledMap_;
+                }
+        }
+
+    private:
+        // The state initializeMap gives an obstacle with no free neighbour. In the shared column
+        // the obstacle reference is not the cell's own, which DynamicEDT3D never reads there: its
+        // cells have no free neighbour, so they are never queued, and propagation from a
+        // neighbour finds distance 0 and writes the cell back unchanged.
+        static dataCell settledCell(int x, int y, int z)
+        {
+            return dataCell{0.0f, x, y, z, 0, (char)fwProcessed, false};
+        }
+
+        void makeShared(int nz)
+        {
+            settled_ = new dataCell[nz];
+            settledMap_ = new bool[nz];
+            for (int z = 0; z < nz; ++z)
+            {
+                settled_[z] = settledCell(-1, -1, z);
+                settledMap_[z] = true;
+            }
+        }
+
+        dataCell *settled_{nullptr};
+        bool *settledMap_{nullptr};
     };
 
     Esdf::Esdf(const ExplorationMap &map, double maxDist) : map_(map), maxDist_(maxDist)
@@ -109,6 +198,7 @@ namespace ompl_scope
         }
         edt_->initializeMap(n.x(), n.y(), n.z(), grid);
         edt_->update(true);
+        edt_->compact();
     }
 
     void Esdf::grow(const CellBox &need)
@@ -145,14 +235,26 @@ namespace ompl_scope
                 freed.extend(g.cellOfIndex(i));
         if (!freed.empty())
             grow(freed);
-        // Cells outside grid_ are non-free and were never free: obstacles before and after, which
-        // the whole-map field's occupyCell would leave untouched.
+        // Columns next to a free cell get their own cells before any cell changes.
+        for (std::size_t i : update.changed)
+        {
+            if (map_.state(i) != Voxel::Free)
+                continue;
+            const Cell l = g.cellOfIndex(i) - grid_.min;
+            for (int x = std::max(0, l.x() - 1); x <= std::min((int)edt_->getSizeX() - 1, l.x() + 1); ++x)
+                for (int y = std::max(0, l.y() - 1); y <= std::min((int)edt_->getSizeY() - 1, l.y() + 1); ++y)
+                    edt_->materialise(x, y);
+        }
+        // Cells outside grid_ or in a shared column are non-free and have never been free:
+        // obstacles before and after, which the whole-map field's occupyCell would leave untouched.
         for (std::size_t i : update.changed)
         {
             const Cell c = g.cellOfIndex(i);
             if (!grid_.contains(c))
                 continue;
             const Cell l = c - grid_.min;
+            if (!edt_->materialised(l.x(), l.y()))
+                continue;
             if (map_.state(i) == Voxel::Free)
                 edt_->clearCell(l.x(), l.y(), l.z());
             else

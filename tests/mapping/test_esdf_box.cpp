@@ -153,6 +153,32 @@ TEST(EsdfBox, IdenticalToTheWholeMapFieldFromAPartlyKnownMap)
     compareFields(7, 3, 20, 2.0);
 }
 
+TEST(EsdfBox, IdenticalOnSolidFreeBlocks)
+{
+    // Block faces: the nearest obstacle of a face cell is the unknown cell just outside it.
+    const GridGeometry g = GridGeometry::fromBox(Box3{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(12, 12, 2.5)}, 0.1);
+    ExplorationMap m(g, g.bounds());
+    Esdf esdf(m, 0.5);
+    WholeField whole(m, 0.5);
+    const Cell lo[3] = {Cell(40, 40, 5), Cell(52, 44, 8), Cell(10, 90, 0)};
+    const Cell hi[3] = {Cell(50, 50, 15), Cell(70, 47, 9), Cell(30, 100, 24)};
+    for (int b = 0; b < 3; ++b)
+    {
+        for (int x = lo[b].x(); x <= hi[b].x(); ++x)
+            for (int y = lo[b].y(); y <= hi[b].y(); ++y)
+                for (int z = lo[b].z(); z <= hi[b].z(); ++z)
+                    m.set(Cell(x, y, z), Voxel::Free);
+        const MapUpdate &u = m.commit();
+        esdf.update(u);
+        whole.update(u);
+        int mismatches = 0;
+        for (std::size_t i = 0; i < g.size(); ++i)
+            mismatches += esdf.distance(g.cellOfIndex(i)) != whole.distance(g.cellOfIndex(i));
+        EXPECT_EQ(mismatches, 0) << "block " << b;
+    }
+    EXPECT_NEAR(esdf.distance(Cell(50, 42, 10)), 0.1, 1e-6);
+}
+
 TEST(EsdfBox, StoresOnlyTheFreeCellsBoxWithSlack)
 {
     const GridGeometry g = GridGeometry::fromBox(Box3{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(20, 20, 4)}, 0.1);
