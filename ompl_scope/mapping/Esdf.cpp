@@ -213,10 +213,10 @@ namespace ompl_scope
         const GridGeometry &g = map_.geometry();
         CellBox b = box_;
         b.extend(need);
-        const int minSlack = (int)std::ceil(2.0 / g.res);
+        const int minSlack = (int)std::ceil(0.5 / g.res);
         for (int a = 0; a < 3; ++a)
         {
-            const int slack = std::max(minSlack, (b.max[a] - b.min[a] + 1) / 8);
+            const int slack = std::max(minSlack, (b.max[a] - b.min[a] + 1) / 4);
             if (box_.empty() || b.min[a] < box_.min[a])
                 b.min[a] -= slack;
             if (box_.empty() || b.max[a] > box_.max[a])

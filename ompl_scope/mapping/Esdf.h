@@ -20,7 +20,7 @@ namespace ompl_scope
         clamps onto the shell no farther away, and cells beyond the shell are never queued by
         DynamicEDT3D (they have no free neighbour), so every cell holds exactly the state, hence the
         distance, a field over the whole map would hold. When an update frees a cell outside the
-        box, the box grows by a slack (at least 2 m or an eighth of its extent per axis, clipped to
+        box, the box grows by a slack (at least 0.5 m or a quarter of its extent per axis, clipped to
         the map) and the cells are moved column by column into the new grid (obstacle references
         shifted; new cells are settled obstacles, as they are in the whole-map field), so the
         field's history and its distances are unchanged and the transient cost is one column

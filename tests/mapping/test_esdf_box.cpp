@@ -191,12 +191,12 @@ TEST(EsdfBox, StoresOnlyTheFreeCellsBoxWithSlack)
             for (int z = 15; z <= 25; ++z)
                 m.set(Cell(x, y, z), Voxel::Free);
     esdf.update(m.commit());
-    // 11 free cells per axis, 2 m of slack each side, one shell cell: 53 cells per axis (z clipped).
+    // 11 free cells per axis, 0.5 m of slack each side, one shell cell: 23 cells per axis.
     const CellBox b = esdf.storedBox();
-    EXPECT_EQ(b.max.x() - b.min.x() + 1, 11 + 2 * 20 + 2);
-    EXPECT_EQ(b.max.y() - b.min.y() + 1, 11 + 2 * 20 + 2);
-    EXPECT_EQ(b.min.z(), 0);
-    EXPECT_EQ(b.max.z(), g.dims.z() - 1);
+    EXPECT_EQ(b.max.x() - b.min.x() + 1, 11 + 2 * 5 + 2);
+    EXPECT_EQ(b.max.y() - b.min.y() + 1, 11 + 2 * 5 + 2);
+    EXPECT_EQ(b.min.z(), 15 - 5 - 1);
+    EXPECT_EQ(b.max.z(), 25 + 5 + 1);
     EXPECT_NEAR(esdf.distance(Cell(100, 100, 20)), 0.6, 1e-6);
     // A free cell inside the slack does not move the grid.
     m.set(Cell(110, 100, 20), Voxel::Free);
