@@ -36,8 +36,8 @@ namespace ompl_scope
     void ExplorationMap::reset()
     {
         std::fill(cells_.begin(), cells_.end(), (std::uint8_t)Voxel::Unknown);
-        std::fill(stamp_.begin(), stamp_.end(), 0u);
-        frame_ = 0;
+        std::fill(stamp_.begin(), stamp_.end(), 0);
+        mark_ = 1;
         knownInTask_ = 0;
         resetBlocks();
         update_ = MapUpdate();
@@ -140,9 +140,9 @@ namespace ompl_scope
                     --knownInTask_;
             }
         }
-        if (stamp_[i] != frame_ + 1)
+        if (stamp_[i] != mark_)
         {
-            stamp_[i] = frame_ + 1;
+            stamp_[i] = mark_;
             pending_.changed.push_back(i);
             pending_.box.extend(c);
         }
@@ -244,7 +244,11 @@ namespace ompl_scope
         }
         update_ = std::move(pending_);
         pending_ = MapUpdate();
-        ++frame_;
+        if (++mark_ == 0)
+        {
+            std::fill(stamp_.begin(), stamp_.end(), 0);
+            mark_ = 1;
+        }
         return update_;
     }
 

@@ -110,8 +110,10 @@ namespace ompl_scope
         Box3 task_;
         CellBox taskCells_;
         std::vector<std::uint8_t> cells_;
-        std::vector<std::uint32_t> stamp_;
-        std::uint32_t frame_{0};
+        // stamp_[i] == mark_: cell i is in the pending change set. One byte a cell: mark_ runs
+        // through 1..255 with the frames, and stamp_ is cleared when it wraps.
+        std::vector<std::uint8_t> stamp_;
+        std::uint8_t mark_{1};
         std::size_t knownInTask_{0};
         MapUpdate update_;
         MapUpdate pending_;

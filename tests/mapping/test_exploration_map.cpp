@@ -271,6 +271,26 @@ TEST(ExplorationMap, SetAndCommitRecordChangesAndCoverage)
     (void)g;
 }
 
+TEST(ExplorationMap, EveryChangeIsListedOnceOverManyFrames)
+{
+    // Over more frames than the per-cell change mark has values: a cell changed in a frame is
+    // listed exactly once, whichever frames it changed in before.
+    ExplorationMap m(smallGrid(), kTask);
+    const Cell a(10, 10, 10), b(12, 11, 9);
+    for (int f = 0; f < 1200; ++f)
+    {
+        m.set(a, f % 2 ? Voxel::Free : Voxel::Occupied);
+        m.set(a, f % 2 ? Voxel::Occupied : Voxel::Free);
+        m.set(a, f % 2 ? Voxel::Free : Voxel::Occupied);
+        const bool changeB = f % 255 == 0 || f % 256 == 0 || f % 7 == 0;
+        if (changeB)
+            m.set(b, m.state(b) == Voxel::Free ? Voxel::Occupied : Voxel::Free);
+        const MapUpdate &u = m.commit();
+        ASSERT_EQ(u.changed.size(), changeB ? 2u : 1u) << "frame " << f;
+        EXPECT_EQ(u.changed[0], m.geometry().index(a));
+    }
+}
+
 TEST(ExplorationMap, CoverageDropsWhenACellIsSetBackToUnknown)
 {
     ExplorationMap m(smallGrid(), kTask);
