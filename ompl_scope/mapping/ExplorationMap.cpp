@@ -43,7 +43,10 @@ namespace ompl_scope
         update_ = MapUpdate();
         pending_ = MapUpdate();
         if (clearR_ > 0)
-            std::fill(clear_.begin(), clear_.end(), (std::uint16_t)stencil_.size());
+        {
+            std::fill(clear8_.begin(), clear8_.end(), (std::uint8_t)stencil_.size());
+            std::fill(clear16_.begin(), clear16_.end(), (std::uint16_t)stencil_.size());
+        }
     }
 
     void ExplorationMap::resetBlocks()
@@ -87,7 +90,19 @@ namespace ompl_scope
         // Counts over the current states (cells outside the grid count as non-free forever): every
         // stencil cell non-free, less one per free cell in it. A new map has no free cell, so this
         // costs one pass instead of one stencil per cell.
-        clear_.assign(geom_.size(), (std::uint16_t)stencil_.size());
+        // One byte a count when the stencil has at most 255 cells, else two.
+        clear8_.clear();
+        clear16_.clear();
+        if (stencil_.size() <= 255)
+            initCounts(clear8_);
+        else
+            initCounts(clear16_);
+    }
+
+    template <typename C>
+    void ExplorationMap::initCounts(std::vector<C> &counts)
+    {
+        counts.assign(geom_.size(), (C)stencil_.size());
         for (std::size_t i = 0; i < geom_.size(); ++i)
             if ((Voxel)cells_[i] == Voxel::Free)
             {
@@ -96,8 +111,26 @@ namespace ompl_scope
                 {
                     const Cell q = c - o;
                     if (geom_.inside(q))
-                        --clear_[geom_.index(q)];
+                        --counts[geom_.index(q)];
                 }
+            }
+    }
+
+    template <typename C>
+    void ExplorationMap::addToStencils(std::vector<C> &counts, std::size_t i, const Cell &c, int delta)
+    {
+        if (stencilInner_.contains(c))
+        {
+            C *base = counts.data() + i;
+            for (std::ptrdiff_t o : stencilIndex_)
+                base[-o] += delta;
+        }
+        else
+            for (const Cell &o : stencil_)
+            {
+                const Cell q = c - o;
+                if (geom_.inside(q))
+                    counts[geom_.index(q)] += delta;
             }
     }
 
@@ -108,19 +141,10 @@ namespace ompl_scope
         {
             // The cell entered or left the stencils of the cells around it.
             const int delta = after == Voxel::Free ? -1 : 1;
-            if (stencilInner_.contains(c))
-            {
-                std::uint16_t *base = clear_.data() + i;
-                for (std::ptrdiff_t o : stencilIndex_)
-                    base[-o] += delta;
-            }
+            if (clear16_.empty())
+                addToStencils(clear8_, i, c, delta);
             else
-                for (const Cell &o : stencil_)
-                {
-                    const Cell q = c - o;
-                    if (geom_.inside(q))
-                        clear_[geom_.index(q)] += delta;
-                }
+                addToStencils(clear16_, i, c, delta);
         }
         if ((before == Voxel::Unknown) != (after == Voxel::Unknown))
         {

@@ -89,7 +89,13 @@ namespace ompl_scope
         /** \brief Radius given to trackClearance (0 when not tracking). */
         double clearanceRadius() const { return clearR_; }
         /** \brief True when a sphere of clearanceRadius() at c's centre overlaps only free cells. */
-        bool cellSafe(const Cell &c) const { return geom_.inside(c) && clear_[geom_.index(c)] == 0; }
+        bool cellSafe(const Cell &c) const
+        {
+            if (!geom_.inside(c))
+                return false;
+            const std::size_t i = geom_.index(c);
+            return (clear16_.empty() ? clear8_[i] : clear16_[i]) == 0;
+        }
         /** \brief With cellSafe(c) and cellSafe(c + d): true when the whole capsule of
             clearanceRadius() from c's centre to the centre of its neighbour c + d (d in
             {-1, 0, 1}^3) overlaps only free cells (the cells the two spheres miss, on diagonal
@@ -122,7 +128,14 @@ namespace ompl_scope
         std::array<std::vector<Cell>, 27> stepStencil_;  // per lattice step: the swept cells the end spheres miss
         std::vector<std::ptrdiff_t> stencilIndex_;       // the same offsets as linear index steps
         CellBox stencilInner_;                           // cells whose whole stencil lies in the grid
-        std::vector<std::uint16_t> clear_;               // non-free cells in each cell's stencil
+        // Non-free cells in each cell's stencil: clear8_ when the stencil has at most 255 cells,
+        // else clear16_ (the other one empty).
+        std::vector<std::uint8_t> clear8_;
+        std::vector<std::uint16_t> clear16_;
+        template <typename C>
+        void initCounts(std::vector<C> &counts);
+        template <typename C>
+        void addToStencils(std::vector<C> &counts, std::size_t i, const Cell &c, int delta);
         void resetBlocks();
 
         // Rays skip blocks without unknown cells: casting through them would change nothing.

@@ -367,7 +367,7 @@ TEST(ExplorationMap, TrackClearanceMatchesSphereTestThroughChanges)
 {
     // Radii with no cell face exactly r from a centre (at e.g. 0.25 = 2.5 res the tie is decided
     // by rounding, differently in the stencil and in the scan).
-    for (double r : {0.2, 0.27})
+    for (double r : {0.2, 0.27, 0.33})  // 0.33: a stencil of 275 cells (two-byte counts)
     {
         ExplorationMap m(smallGrid(), kTask);
         const GridGeometry &g = m.geometry();
