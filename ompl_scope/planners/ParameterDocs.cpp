@@ -41,6 +41,8 @@ namespace ompl_scope
              "secondary targets turn the viewpoint's yaw towards the activated nodes one hop on (0: the viewpoint's own yaw)"},
             {"viewpoint_tolerance",
              "a candidate's viewpoint: the quickest to reach of those with at least 1 - this of the most gain (0: the most gain)"},
+            {"commit_radius",
+             "the goal stands while its cluster, or the re-made cluster sharing at least half of its cells, offers a viewpoint this close to it (m; 0: while the cluster's id lives)"},
             {"sequence_length",
              "viewpoint sequence: score the n cheapest candidates by C_pos plus lookahead x the open path on through the others (below 2: the nearest other only)"},
             {"use_pir", "isolation priority (0: the \"w/o PIR\" ablation)"},

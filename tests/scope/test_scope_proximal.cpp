@@ -253,3 +253,57 @@ TEST(ScopeProximal, ViewpointToleranceTakesTheQuickestNearlyBestViewpoint)
     EXPECT_GT((quick.goal - most.goal).norm(), 0.5) << "the tolerance changed nothing: the test shows nothing";
     EXPECT_LT(time(quick.goal), time(most.goal));
 }
+
+TEST(ScopeProximal, CommitmentCarriesOverToTheReMadeClusterAndEndsWithIt)
+{
+    // Two unknown pillars; the vehicle takes one as its goal, then moves towards the other while
+    // part of the goal's pillar is seen, so the frontier stage re-makes its cluster (new id). With
+    // commit_radius the goal stands while the re-made cluster, sharing cells with the goal's,
+    // offers a viewpoint within the radius of the goal; without it the id's end ends the
+    // commitment and the other pillar, now nearer, is taken. When the goal's pillar is all seen
+    // the commitment ends with it.
+    auto run = [](double radius, bool clearAll)
+    {
+        World w(kCorridor, true);
+        w.pillar(6.0, 1.5, 0.8);
+        w.pillar(15.0, 1.5, 0.8);
+        w.commit();
+        ScopePlanner p(w.si);
+        p.setCommitRadius(radius);
+        VehicleState s = at(10.5, 0.0);
+        const PlanResult r0 = p.plan(w.context(s));
+        EXPECT_EQ(r0.status, PlanResult::Status::Goal);
+        const double goalX = r0.goal.x() > 10.5 ? 15.0 : 6.0, otherX = 21.0 - goalX;
+        const int goalCluster = fixtures::clusterAtX(w.frontier, goalX);
+        EXPECT_GE(goalCluster, 0);
+        // The upper third of the goal's pillar seen (or all of it).
+        const GridGeometry &g = w.map.geometry();
+        for (std::size_t i = 0; i < g.size(); ++i)
+        {
+            const Eigen::Vector3d c = g.center(g.cellOfIndex(i));
+            if (w.map.state(i) == Voxel::Unknown && std::abs(c.x() - goalX) < 1.0 && (clearAll || c.z() > 1.4))
+                w.map.set(g.cellOfIndex(i), Voxel::Free);
+        }
+        w.commit();
+        EXPECT_EQ(w.frontier.find(goalCluster), nullptr) << "the cluster was not re-made: the test shows nothing";
+        s.position.x() = otherX + 0.45 * (10.5 - otherX);  // now much nearer the other pillar
+        PlanningContext ctx = w.context(s);
+        ctx.remaining_s = 2.0;  // well before the goal
+        PlanResult r1 = p.plan(ctx);
+        return std::make_tuple(r0, r1, otherX);
+    };
+    {
+        const auto [r0, r1, otherX] = run(1.0, false);
+        EXPECT_EQ(r1.status, PlanResult::Status::Keep);
+    }
+    {
+        const auto [r0, r1, otherX] = run(0.0, false);
+        ASSERT_EQ(r1.status, PlanResult::Status::Goal);
+        EXPECT_LT(std::abs(r1.goal.x() - otherX), 3.0);
+    }
+    {
+        const auto [r0, r1, otherX] = run(1.0, true);
+        ASSERT_EQ(r1.status, PlanResult::Status::Goal);
+        EXPECT_LT(std::abs(r1.goal.x() - otherX), 3.0);
+    }
+}

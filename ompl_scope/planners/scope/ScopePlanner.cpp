@@ -45,6 +45,8 @@ namespace ompl_scope
                            "0,1");
         declareParam<double>("viewpoint_tolerance", this, &ScopePlanner::setViewpointTolerance,
                              &ScopePlanner::getViewpointTolerance, "0.0:0.05:0.9");
+        declareParam<double>("commit_radius", this, &ScopePlanner::setCommitRadius, &ScopePlanner::getCommitRadius,
+                             "0.0:0.25:3.0");
         declareParam<double>("lookahead", this, &ScopePlanner::setLookahead, &ScopePlanner::getLookahead,
                              "0.0:0.25:4.0");
         declareParam<int>("sequence_length", this, &ScopePlanner::setSequenceLength, &ScopePlanner::getSequenceLength,
@@ -77,6 +79,46 @@ namespace ompl_scope
         rspRuns_ = 0;
         haveGoal_ = false;
         goalCluster_ = -1;
+        goalCells_.clear();
+    }
+
+    void ScopePlanner::commitTo(const FrontierCluster &c)
+    {
+        goalCluster_ = c.id;
+        goalCells_ = c.cells;
+        std::sort(goalCells_.begin(), goalCells_.end());
+        goalBox_ = c.box;
+    }
+
+    const FrontierCluster *ScopePlanner::successor(const PlanningContext &ctx) const
+    {
+        // The frontier stage re-makes a cluster (new id) whenever its cells change, which it does
+        // while the vehicle closes in. The re-made cluster sharing the most cells with the goal's
+        // carries the commitment on while it holds at least half the cells the goal was chosen for
+        // (most of them still unseen) and offers a view within commit_radius of the goal.
+        if (commitRadius_ <= 0.0 || goalCells_.empty())
+            return nullptr;
+        const FrontierCluster *best = nullptr;
+        std::size_t most = 0;
+        for (const FrontierCluster &c : ctx.frontier.clusters())
+        {
+            if ((c.box.max.array() < goalBox_.min.array()).any() || (c.box.min.array() > goalBox_.max.array()).any())
+                continue;
+            std::size_t shared = 0;
+            for (std::size_t i : c.cells)
+                shared += std::binary_search(goalCells_.begin(), goalCells_.end(), i);
+            if (shared > most)
+            {
+                most = shared;
+                best = &c;
+            }
+        }
+        if (best == nullptr || 2 * most < goalCells_.size())
+            return nullptr;
+        for (const Viewpoint &vp : best->viewpoints)
+            if ((vp.position - goal_).norm() <= commitRadius_ && !ctx.blacklist.contains(vp.position))
+                return best;
+        return nullptr;
     }
 
     void ScopePlanner::ensureGraph(const PlanningContext &ctx)
@@ -184,9 +226,11 @@ namespace ompl_scope
         if (haveGoal_ && goalCluster_ >= 0 && ctx.remaining_s > getReplanBeforeEnd() && !ctx.blacklist.contains(goal_))
         {
             const FrontierCluster *cur = ctx.frontier.find(goalCluster_);
+            if (cur == nullptr)
+                cur = successor(ctx);
             if (cur != nullptr && !cur->viewpoints.empty())
             {
-                goalCluster_ = cur->id;
+                goalCluster_ = cur->id;  // the goal's own cells stay the reference
                 return PlanResult::keep(goalCluster_);
             }
         }

@@ -181,6 +181,12 @@ namespace ompl_scope
         void setViewpointTolerance(double v) { viewpointTolerance_ = v; }
         /** \brief See setViewpointTolerance(). */
         double getViewpointTolerance() const { return viewpointTolerance_; }
+        /** \brief The goal stands while its cluster, or the re-made cluster sharing the most of its
+            cells (at least half of them), offers a viewpoint within this distance of the goal (m;
+            0: while the cluster's id lives, which ends whenever its cells change). */
+        void setCommitRadius(double r) { commitRadius_ = r; }
+        /** \brief See setCommitRadius(). */
+        double getCommitRadius() const { return commitRadius_; }
         /** \brief Weight of the flight after the candidate's viewpoint in the proximal cost: with
             sequence_length >= 2, the open path on through the other cheapest candidates, else the
             leg on to the nearest other candidate's viewpoint (0: the paper's one-step rule). */
@@ -238,6 +244,8 @@ namespace ompl_scope
                                    const std::vector<std::size_t> &costed, std::size_t best) const;
         double refineYaw(const PlanningContext &ctx, const Candidate &c, const std::vector<int> &activated) const;
         PlanResult fallback(const PlanningContext &ctx);
+        void commitTo(const FrontierCluster &c);                             // the goal's cluster
+        const FrontierCluster *successor(const PlanningContext &ctx) const;  // its re-made successor
         PlanResult emit(const PlanningContext &ctx, const GraphSearch &gs, const Candidate &c,
                         const std::vector<int> &activated);
 
@@ -255,6 +263,7 @@ namespace ompl_scope
         int sequenceLength_{4};
         bool secondaryYaw_{true};
         double viewpointTolerance_{0.2};  // faster on every EPEE scene (ScopePlanner.md)
+        double commitRadius_{1.0};        // 5 seeds, 4 scenes: -3.6 % mean, 15 of 20 faster (RESULTS.md)
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).
@@ -272,6 +281,8 @@ namespace ompl_scope
         int rspRuns_{0};
         bool haveGoal_{false};
         int goalCluster_{-1};
+        std::vector<std::size_t> goalCells_;  // the goal cluster's cells, sorted
+        CellBox goalBox_;
         Eigen::Vector3d goal_{0, 0, 0};
         double goalYaw_{0.0};
     };

@@ -416,7 +416,7 @@ namespace ompl_scope
             r.next_yaw = c.next->yaw;
         }
         haveGoal_ = true;
-        goalCluster_ = c.cluster->id;
+        commitTo(*c.cluster);
         goal_ = c.vp->position;
         goalYaw_ = yaw;
         return r;

@@ -125,7 +125,7 @@ namespace ompl_scope
         if (haveGoal_ && ctx.remaining_s > 0.0 && (best->position - goal_).norm() < 0.3)
             return PlanResult::keep();
         haveGoal_ = true;
-        goalCluster_ = bestCluster;
+        commitTo(*ctx.frontier.find(bestCluster));
         goal_ = best->position;
         goalYaw_ = best->yaw;
         return PlanResult::makeGoal(best->position, best->yaw);
