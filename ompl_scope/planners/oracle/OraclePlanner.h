@@ -77,7 +77,9 @@ namespace ompl_scope
         {
             int node;
             double yaw;
-            std::size_t gain;  // blocks it sees
+            std::size_t gain;                   // blocks it sees
+            bool cached;                        // blocks holds what it sees (or has left to add)
+            std::vector<std::uint32_t> blocks;  // kept while the cache's budget lasts
         };
         struct Lattice
         {
@@ -91,8 +93,9 @@ namespace ompl_scope
         void buildSafe(const TruthGrid &truth);
         Lattice buildLattice(const PlanningContext &ctx);
         std::vector<Candidate> candidateViews(const PlanningContext &ctx, const Lattice &lat,
-                                              const std::vector<double> &distStart) const;
-        std::vector<Viewpoint> coverBlocks(const PlanningContext &ctx, const std::vector<Candidate> &cands) const;
+                                              const std::vector<double> &distStart, std::size_t &observable) const;
+        std::vector<Viewpoint> coverBlocks(const PlanningContext &ctx, std::vector<Candidate> &cands,
+                                           std::size_t observable) const;
         void orderTour(const PlanningContext &ctx, std::vector<Viewpoint> vps, const std::vector<double> &distStart);
         void shortestPaths(int src, std::vector<double> &dist, std::vector<int> *pred) const;
         int blockEdge(const PlanningContext &ctx) const;

@@ -15,6 +15,9 @@ namespace ompl_scope
     namespace
     {
         constexpr double kPi = 3.14159265358979323846;
+        // Block indices the candidate views may keep between casting and the cover (4 bytes each):
+        // the cover then casts only the views beyond this budget again.
+        constexpr std::size_t kCacheEntries = std::size_t(24) << 20;
 
         /** The task box's blocks (edge^3 cells) a camera frame's rays cross, each once: stamp holds
             the last call's mark per block, so no call allocates beyond its result. */
@@ -200,12 +203,17 @@ namespace ompl_scope
     }
 
     std::vector<OraclePlanner::Candidate> OraclePlanner::candidateViews(const PlanningContext &ctx, const Lattice &lat,
-                                                                        const std::vector<double> &distStart) const
+                                                                        const std::vector<double> &distStart,
+                                                                        std::size_t &observable) const
     {
-        // Reachable nodes of the coarse (spacing) sub-lattice, yaw_count yaws each; a view keeps
-        // only its block count (the cover casts it again when it needs the blocks).
+        // Reachable nodes of the coarse (spacing) sub-lattice, yaw_count yaws each. A view keeps
+        // its blocks while the cache's budget lasts (the cover casts the others again when it
+        // needs them); observable = the union of every view's blocks.
         DepthCamera cam = probeCamera(ctx.problem.sensor);
         BlockCaster caster(ctx, blockEdge(ctx));
+        std::vector<char> seen(caster.blockCount(), 0);
+        observable = 0;
+        std::size_t budget = kCacheEntries;
         std::vector<std::uint32_t> blocks;
         std::vector<Candidate> cands;
         for (std::size_t n = 0; n < nodes_.size(); ++n)
@@ -216,34 +224,34 @@ namespace ompl_scope
             {
                 const double yaw = wrapYaw(ctx.problem.start_yaw + 2.0 * kPi * k / yaws_);
                 caster.blocks(cam.capture(*ctx.truth, nodes_[n], yaw), blocks);
-                if (!blocks.empty())
-                    cands.push_back(Candidate{(int)n, yaw, blocks.size()});
+                if (blocks.empty())
+                    continue;
+                for (auto b : blocks)
+                    if (!seen[b])
+                        seen[b] = 1, ++observable;
+                const bool keep = blocks.size() <= budget;
+                cands.push_back(Candidate{(int)n, yaw, blocks.size(), keep, {}});
+                if (keep)
+                {
+                    budget -= blocks.size();
+                    cands.back().blocks = blocks;
+                }
             }
         }
         return cands;
     }
 
     std::vector<OraclePlanner::Viewpoint> OraclePlanner::coverBlocks(const PlanningContext &ctx,
-                                                                     const std::vector<Candidate> &cands) const
+                                                                     std::vector<Candidate> &cands,
+                                                                     std::size_t observable) const
     {
         // Greedy set cover, lazy: a stale gain is an upper bound of the true one, so a view whose
-        // fresh gain still tops the queue is the greedy choice. Fresh gains are cast again.
+        // fresh gain still tops the queue is the greedy choice. A cached view's list shrinks to
+        // its fresh blocks; the others are cast again.
         DepthCamera cam = probeCamera(ctx.problem.sensor);
         BlockCaster caster(ctx, blockEdge(ctx));
         std::vector<char> covered(caster.blockCount(), 0);
-        std::size_t observable = 0, got = 0;
-        {
-            // Observable = the union of every view's blocks.
-            std::vector<char> seen(caster.blockCount(), 0);
-            std::vector<std::uint32_t> blocks;
-            for (const Candidate &c : cands)
-            {
-                caster.blocks(cam.capture(*ctx.truth, nodes_[c.node], c.yaw), blocks);
-                for (auto b : blocks)
-                    if (!seen[b])
-                        seen[b] = 1, ++observable;
-            }
-        }
+        std::size_t got = 0;
         std::priority_queue<std::pair<std::size_t, int>> q;  // (gain, -index): ties -> lowest index
         for (std::size_t i = 0; i < cands.size(); ++i)
             q.emplace(cands[i].gain, -(int)i);
@@ -253,15 +261,19 @@ namespace ompl_scope
         {
             const auto [stale, negI] = q.top();
             q.pop();
-            const Candidate &c = cands[-negI];
-            caster.blocks(cam.capture(*ctx.truth, nodes_[c.node], c.yaw), blocks);
+            Candidate &c = cands[-negI];
+            if (!c.cached)
+                caster.blocks(cam.capture(*ctx.truth, nodes_[c.node], c.yaw), blocks);
+            const std::vector<std::uint32_t> &seen = c.cached ? c.blocks : blocks;
             std::vector<std::uint32_t> fresh;
-            for (auto b : blocks)
+            for (auto b : seen)
                 if (!covered[b])
                     fresh.push_back(b);
             if (!q.empty() && fresh.size() < q.top().first)
             {
                 q.emplace(fresh.size(), negI);
+                if (c.cached)
+                    c.blocks = std::move(fresh);
                 continue;
             }
             if ((int)fresh.size() < std::max(1, minGain_))
@@ -271,6 +283,7 @@ namespace ompl_scope
             got += fresh.size();
             std::sort(fresh.begin(), fresh.end());
             chosen.push_back(Viewpoint{nodes_[c.node], c.yaw, c.node, std::move(fresh)});
+            c.blocks = {};
         }
         return chosen;
     }
@@ -316,8 +329,9 @@ namespace ompl_scope
             return;
         std::vector<double> distStart;
         shortestPaths(startNode, distStart, nullptr);
-        const std::vector<Candidate> cands = candidateViews(ctx, lat, distStart);  // (3) views
-        std::vector<Viewpoint> vps = coverBlocks(ctx, cands);                      // (4) set cover
+        std::size_t observable = 0;
+        std::vector<Candidate> cands = candidateViews(ctx, lat, distStart, observable);  // (3) views
+        std::vector<Viewpoint> vps = coverBlocks(ctx, cands, observable);                // (4) set cover
         if (!vps.empty())
             orderTour(ctx, std::move(vps), distStart);  // (5) order
     }
