@@ -44,6 +44,8 @@ namespace ompl_scope
         next_ = 0;
         stall_ = 0;
         stallTarget_ = (std::size_t)-1;
+        turns_ = 0;
+        turnAt_ = Eigen::Vector3d::Constant(1e300);
     }
 
     bool OraclePlanner::truthFree(const TruthGrid &truth, const Eigen::Vector3d &p) const
@@ -203,6 +205,24 @@ namespace ompl_scope
         return best;
     }
 
+    Eigen::Vector3d OraclePlanner::escapeStep(const PlanningContext &ctx, const Eigen::Vector3d &pos) const
+    {
+        // The segment test inflates the radius by s^2 / (8 r) for a step s and samples 1 mm inside
+        // its ends: a 2 cm step straight away from the touched cell passes it.
+        constexpr double kStep = 0.02;
+        for (int dz = -1; dz <= 1; ++dz)
+            for (int dy = -1; dy <= 1; ++dy)
+                for (int dx = -1; dx <= 1; ++dx)
+                {
+                    if (dx == 0 && dy == 0 && dz == 0)
+                        continue;
+                    const Eigen::Vector3d q = pos + kStep * Eigen::Vector3d(dx, dy, dz).normalized();
+                    if (ctx.checker.segmentValid(pos, q) && ctx.checker.searchStart(q))
+                        return q;
+                }
+        return pos;
+    }
+
     void OraclePlanner::leave(bool retry)
     {
         if (retry && !retrying_)
@@ -228,6 +248,30 @@ namespace ompl_scope
         // Iterations hovering at one spot for one target before it is left: fewer than the
         // simulator's livelock guard counts, so that the oracle moves on before it has to.
         constexpr int kStall = 4;
+        constexpr int kTurns = 4;  // escape steps or turns in place at one spot
+        // The trajectory stage searches from a cell centre joined to the vehicle by a free segment
+        // (or, from an invalid position, within its escape distance). A hovering vehicle whose
+        // sphere just touches an occupied cell (lattice nodes lie on cell corners, a wall face can
+        // lie exactly one radius away) has none: every goal would fail from here, whatever its
+        // target. A step of a few millimetres away from the wall frees it; failing that, turning in
+        // place lets the camera see the cells around again before any viewpoint is given up.
+        if (ctx.remaining_s <= 0.0 && !ctx.checker.searchStart(pos))
+        {
+            if ((pos - turnAt_).norm() > 0.1)
+            {
+                turnAt_ = pos;
+                turns_ = 0;
+            }
+            if (turns_ < kTurns)
+            {
+                ++turns_;
+                const Eigen::Vector3d q = escapeStep(ctx, pos);
+                PlanResult r =
+                    PlanResult::makeGoal(q, q == pos ? wrapYaw(ctx.state.yaw + 0.5 * kPi) : ctx.state.yaw, (int)next_);
+                r.path = {q};
+                return r;
+            }
+        }
         for (;;)
         {
             if (next_ >= tour_.size())

@@ -109,6 +109,7 @@ namespace ompl_scope
                                                  bool &whole) const;
         int detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const;
         int lookoutNode(const PlanningContext &ctx, const Eigen::Vector3d &b) const;
+        Eigen::Vector3d escapeStep(const PlanningContext &ctx, const Eigen::Vector3d &pos) const;
         void leave(bool retry);
 
         double spacing_{1.0};
@@ -130,6 +131,8 @@ namespace ompl_scope
         Eigen::Vector3d stallAt_{0, 0, 0};
         std::size_t stallTarget_{(std::size_t)-1};
         int stall_{0};
+        Eigen::Vector3d turnAt_{Eigen::Vector3d::Constant(1e300)};  // where the vehicle turns in place
+        int turns_{0};                                              // turns in place there so far
         std::size_t abandoned_{0};
         std::size_t planned_{0};
     };
