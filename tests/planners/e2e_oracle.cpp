@@ -1,7 +1,8 @@
 /* The known-map oracle completes on every procedural problem in problems/ (the large scale-study
-   scenes aside): it ends as every planner does when nothing is left (no_reachable_frontier, not
-   livelock, stuck or the time limit), without collisions, within the memory budget, having seen
-   at least the reachable free volume, and abandoning few of its viewpoints. */
+   scenes aside), over five scene seeds of each generator (the file's own seed and four more at the
+   same parameters): it ends as every planner does when nothing is left (no_reachable_frontier,
+   not livelock, stuck or the time limit), without collisions, within the memory budget, having
+   seen at least the reachable free volume, and abandoning few of its viewpoints. */
 #include "ompl_scope/planners/oracle/OraclePlanner.h"
 #include "ompl_scope/sim/ExplorationSetup.h"
 #include "ompl_scope/world/Observability.h"
@@ -17,29 +18,41 @@ namespace fs = std::filesystem;
 
 namespace
 {
-    std::vector<std::string> smallProceduralProblems()
+    constexpr std::uint32_t kSceneSeeds = 5;
+
+    /** Problem file stem and scene seed. */
+    using Case = std::pair<std::string, std::uint32_t>;
+
+    std::vector<Case> smallProceduralCases()
     {
-        std::vector<std::string> out;
+        std::vector<std::string> stems;
         for (const auto &e : fs::directory_iterator(OMPL_SCOPE_SOURCE_DIR "/problems"))
         {
             const std::string stem = e.path().stem().string();
             if (e.path().extension() == ".yaml" && stem.find("_large") == std::string::npos &&
                 stem.find("_medium") == std::string::npos)
-                out.push_back(stem);
+                stems.push_back(stem);
         }
-        std::sort(out.begin(), out.end());
+        std::sort(stems.begin(), stems.end());
+        std::vector<Case> out;
+        for (const auto &stem : stems)
+            for (std::uint32_t seed = 1; seed <= kSceneSeeds; ++seed)
+                out.emplace_back(stem, seed);
         return out;
     }
 }  // namespace
 
-class OracleCompletes : public ::testing::TestWithParam<std::string>
+class OracleCompletes : public ::testing::TestWithParam<Case>
 {
 };
 
 TEST_P(OracleCompletes, EndsWithNothingLeftAndSeesTheReachableSpace)
 {
     ompl::msg::setLogLevel(ompl::msg::LOG_WARN);
-    const Problem p = loadProblem(OMPL_SCOPE_SOURCE_DIR "/problems/" + GetParam() + ".yaml");
+    Problem p = loadProblem(OMPL_SCOPE_SOURCE_DIR "/problems/" + GetParam().first + ".yaml");
+    ASSERT_FALSE(p.scene.generator.empty()) << p.path;
+    // Seed 1 is each file's own scene; the others vary the layout at the same parameters.
+    p.scene.seed = GetParam().second;
     SimOptions o;
     o.deterministic = true;
     o.seed = 1;
@@ -61,10 +74,11 @@ TEST_P(OracleCompletes, EndsWithNothingLeftAndSeesTheReachableSpace)
     EXPECT_GE(r.coverage_m3, reachableFreeVolume(*scene.truth, p.task_box, p.start, 0.25));
     EXPECT_GT(oracle->tourSize(), 0u);
     EXPECT_LE(4 * oracle->abandonedCount(), oracle->tourSize());
-    std::printf("%s: oracle %.1f s, %.1f m^3, tour %zu, abandoned %zu, loiters %zu, peak %.0f MB\n", p.name.c_str(),
-                r.exploration_time_s, r.coverage_m3, oracle->tourSize(), oracle->abandonedCount(),
-                (std::size_t)r.loiters, r.peak_rss_mb);
+    std::printf("%s seed %u: oracle %.1f s, %.1f m^3, tour %zu, abandoned %zu, loiters %zu, peak %.0f MB\n",
+                p.name.c_str(), (unsigned)p.scene.seed, r.exploration_time_s, r.coverage_m3, oracle->tourSize(),
+                oracle->abandonedCount(), (std::size_t)r.loiters, r.peak_rss_mb);
 }
 
-INSTANTIATE_TEST_SUITE_P(ProceduralProblems, OracleCompletes, ::testing::ValuesIn(smallProceduralProblems()),
-                         [](const auto &info) { return info.param; });
+INSTANTIATE_TEST_SUITE_P(ProceduralProblems, OracleCompletes, ::testing::ValuesIn(smallProceduralCases()),
+                         [](const auto &info)
+                         { return info.param.first + "_seed" + std::to_string(info.param.second); });
