@@ -253,7 +253,7 @@ namespace ompl_scope
         // (or, from an invalid position, within its escape distance). A hovering vehicle whose
         // sphere just touches an occupied cell (lattice nodes lie on cell corners, a wall face can
         // lie exactly one radius away) has none: every goal would fail from here, whatever its
-        // target. A step of a few millimetres away from the wall frees it; failing that, turning in
+        // target. A 2 cm step away from the wall frees it; failing that, turning in
         // place lets the camera see the cells around again before any viewpoint is given up.
         if (ctx.remaining_s <= 0.0 && !ctx.checker.searchStart(pos))
         {

@@ -24,7 +24,9 @@ namespace ompl_scope
         get nearer to; such viewpoints are tried once more after the tour. Where no known free way
         leads on (a climb into space above the camera's field of view), it asks the trajectory stage
         for a search to the farthest known-valid node ahead, or backs off to a node from which the
-        camera sees the blocked way. Deterministic; a
+        camera sees the blocked way. A hovering vehicle from which no search can start (its sphere
+        touching a cell one radius away) steps 2 cm clear, or turns in place, before
+        it leaves any viewpoint. Deterministic; a
         heuristic reference, not a bound.
 
         @par External documentation
