@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <optional>
 
 namespace ompl_scope
 {
@@ -205,6 +206,33 @@ namespace ompl_scope
         return best;
     }
 
+    std::optional<PlanResult> OraclePlanner::unstick(const PlanningContext &ctx)
+    {
+        // The trajectory stage searches from a cell centre joined to the vehicle by a free segment
+        // (or, from an invalid position, within its escape distance). A hovering vehicle whose
+        // sphere just touches an occupied cell (lattice nodes lie on cell corners, a wall face can
+        // lie exactly one radius away) has none: every goal would fail from here, whatever its
+        // target. A 2 cm step away from the wall frees it; failing that, turning in place lets the
+        // camera see the cells around again before any viewpoint is given up.
+        constexpr int kTurns = 4;  // escape steps or turns in place at one spot
+        const Eigen::Vector3d pos = ctx.state.position;
+        if (ctx.remaining_s > 0.0 || ctx.checker.searchStart(pos))
+            return std::nullopt;
+        if ((pos - turnAt_).norm() > 0.1)
+        {
+            turnAt_ = pos;
+            turns_ = 0;
+        }
+        if (turns_ >= kTurns)
+            return std::nullopt;
+        ++turns_;
+        const Eigen::Vector3d q = escapeStep(ctx, pos);
+        PlanResult r =
+            PlanResult::makeGoal(q, q == pos ? wrapYaw(ctx.state.yaw + 0.5 * kPi) : ctx.state.yaw, (int)next_);
+        r.path = {q};
+        return r;
+    }
+
     Eigen::Vector3d OraclePlanner::escapeStep(const PlanningContext &ctx, const Eigen::Vector3d &pos) const
     {
         // The segment test inflates the radius by s^2 / (8 r) for a step s and samples 1 mm inside
@@ -248,30 +276,8 @@ namespace ompl_scope
         // Iterations hovering at one spot for one target before it is left: fewer than the
         // simulator's livelock guard counts, so that the oracle moves on before it has to.
         constexpr int kStall = 4;
-        constexpr int kTurns = 4;  // escape steps or turns in place at one spot
-        // The trajectory stage searches from a cell centre joined to the vehicle by a free segment
-        // (or, from an invalid position, within its escape distance). A hovering vehicle whose
-        // sphere just touches an occupied cell (lattice nodes lie on cell corners, a wall face can
-        // lie exactly one radius away) has none: every goal would fail from here, whatever its
-        // target. A 2 cm step away from the wall frees it; failing that, turning in
-        // place lets the camera see the cells around again before any viewpoint is given up.
-        if (ctx.remaining_s <= 0.0 && !ctx.checker.searchStart(pos))
-        {
-            if ((pos - turnAt_).norm() > 0.1)
-            {
-                turnAt_ = pos;
-                turns_ = 0;
-            }
-            if (turns_ < kTurns)
-            {
-                ++turns_;
-                const Eigen::Vector3d q = escapeStep(ctx, pos);
-                PlanResult r =
-                    PlanResult::makeGoal(q, q == pos ? wrapYaw(ctx.state.yaw + 0.5 * kPi) : ctx.state.yaw, (int)next_);
-                r.path = {q};
-                return r;
-            }
-        }
+        if (auto r = unstick(ctx))
+            return *r;
         for (;;)
         {
             if (next_ >= tour_.size())

@@ -4,6 +4,7 @@
 #include "ompl_scope/planners/ExplorationPlanner.h"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace ompl_scope
@@ -111,6 +112,7 @@ namespace ompl_scope
                                                  bool &whole) const;
         int detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const;
         int lookoutNode(const PlanningContext &ctx, const Eigen::Vector3d &b) const;
+        std::optional<PlanResult> unstick(const PlanningContext &ctx);
         Eigen::Vector3d escapeStep(const PlanningContext &ctx, const Eigen::Vector3d &pos) const;
         void leave(bool retry);
 
