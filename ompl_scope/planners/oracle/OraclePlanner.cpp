@@ -53,7 +53,7 @@ namespace ompl_scope
     {
         const GridGeometry &g = truth.geometry();
         const Cell c = g.cellOf(p);
-        return g.inside(c) && safe_[g.index(c)] != 0;
+        return g.inside(c) && safe_[g.index(c)];
     }
 
     bool OraclePlanner::truthSegment(const TruthGrid &truth, const Eigen::Vector3d &a, const Eigen::Vector3d &b) const

@@ -123,7 +123,7 @@ namespace ompl_scope
         double margin_{0.1};
         double radius_{0.3};
         bool built_{false};
-        std::vector<std::uint8_t> safe_;  // truth cells whose centre has radius_ clearance
+        std::vector<bool> safe_;  // truth cells whose centre has radius_ clearance (a bit each: scenes grow)
         std::vector<Eigen::Vector3d> nodes_;
         std::vector<std::vector<std::pair<int, float>>> adj_;
         std::vector<Viewpoint> tour_;

@@ -17,7 +17,7 @@ namespace ompl_scope
         constexpr double kPi = 3.14159265358979323846;
         // Block indices the candidate views may keep between casting and the cover (4 bytes each):
         // the cover then casts only the views beyond this budget again.
-        constexpr std::size_t kCacheEntries = std::size_t(24) << 20;
+        constexpr std::size_t kCacheEntries = std::size_t(4) << 20;
 
         /** The task box's blocks (edge^3 cells) a camera frame's rays cross, each once: stamp holds
             the last call's mark per block, so no call allocates beyond its result. */
@@ -99,19 +99,19 @@ namespace ompl_scope
                 for (int dx = -k; dx <= k; ++dx)
                     if (g.res * std::sqrt((double)(dx * dx + dy * dy + dz * dz)) <= radius_)
                         offs.emplace_back(dx, dy, dz);
-        safe_.assign(truth.data().size(), 1);
+        safe_.assign(truth.data().size(), true);
         for (std::size_t i = 0; i < safe_.size(); ++i)
         {
             const Cell c = g.cellOfIndex(i);
             if ((c.array() < k).any() || (c.array() >= (g.dims.array() - k)).any())
-                safe_[i] = 0;
+                safe_[i] = false;
             if (!truth.data()[i])
                 continue;
             for (const Cell &o : offs)
             {
                 const Cell n = c + o;
                 if (g.inside(n))
-                    safe_[g.index(n)] = 0;
+                    safe_[g.index(n)] = false;
             }
         }
     }
