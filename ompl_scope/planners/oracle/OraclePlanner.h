@@ -4,6 +4,7 @@
 #include "ompl_scope/planners/ExplorationPlanner.h"
 
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 namespace ompl_scope
@@ -24,7 +25,9 @@ namespace ompl_scope
         get nearer to; such viewpoints are tried once more after the tour. Where no known free way
         leads on (a climb into space above the camera's field of view), it asks the trajectory stage
         for a search to the farthest known-valid node ahead, or backs off to a node from which the
-        camera sees the blocked way. Deterministic; a
+        camera sees the blocked way. A hovering vehicle from which no search can start (its sphere
+        touching a cell one radius away) steps 2 cm clear, or turns in place, before
+        it leaves any viewpoint. Deterministic; a
         heuristic reference, not a bound.
 
         @par External documentation
@@ -77,7 +80,9 @@ namespace ompl_scope
         {
             int node;
             double yaw;
-            std::size_t gain;  // blocks it sees
+            std::size_t gain;                   // blocks it sees
+            bool cached;                        // blocks holds what it sees (or has left to add)
+            std::vector<std::uint32_t> blocks;  // kept while the cache's budget lasts
         };
         struct Lattice
         {
@@ -91,8 +96,9 @@ namespace ompl_scope
         void buildSafe(const TruthGrid &truth);
         Lattice buildLattice(const PlanningContext &ctx);
         std::vector<Candidate> candidateViews(const PlanningContext &ctx, const Lattice &lat,
-                                              const std::vector<double> &distStart) const;
-        std::vector<Viewpoint> coverBlocks(const PlanningContext &ctx, const std::vector<Candidate> &cands) const;
+                                              const std::vector<double> &distStart, std::size_t &observable) const;
+        std::vector<Viewpoint> coverBlocks(const PlanningContext &ctx, std::vector<Candidate> &cands,
+                                           std::size_t observable) const;
         void orderTour(const PlanningContext &ctx, std::vector<Viewpoint> vps, const std::vector<double> &distStart);
         void shortestPaths(int src, std::vector<double> &dist, std::vector<int> *pred) const;
         int blockEdge(const PlanningContext &ctx) const;
@@ -106,6 +112,8 @@ namespace ompl_scope
                                                  bool &whole) const;
         int detourNode(const PlanningContext &ctx, const std::vector<Eigen::Vector3d> &path, int n0) const;
         int lookoutNode(const PlanningContext &ctx, const Eigen::Vector3d &b) const;
+        std::optional<PlanResult> unstick(const PlanningContext &ctx);
+        Eigen::Vector3d escapeStep(const PlanningContext &ctx, const Eigen::Vector3d &pos) const;
         void leave(bool retry);
 
         double spacing_{1.0};
@@ -115,7 +123,7 @@ namespace ompl_scope
         double margin_{0.1};
         double radius_{0.3};
         bool built_{false};
-        std::vector<std::uint8_t> safe_;  // truth cells whose centre has radius_ clearance
+        std::vector<bool> safe_;  // truth cells whose centre has radius_ clearance (a bit each: scenes grow)
         std::vector<Eigen::Vector3d> nodes_;
         std::vector<std::vector<std::pair<int, float>>> adj_;
         std::vector<Viewpoint> tour_;
@@ -127,6 +135,8 @@ namespace ompl_scope
         Eigen::Vector3d stallAt_{0, 0, 0};
         std::size_t stallTarget_{(std::size_t)-1};
         int stall_{0};
+        Eigen::Vector3d turnAt_{Eigen::Vector3d::Constant(1e300)};  // where the vehicle turns in place
+        int turns_{0};                                              // turns in place there so far
         std::size_t abandoned_{0};
         std::size_t planned_{0};
     };
