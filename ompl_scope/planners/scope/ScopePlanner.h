@@ -263,7 +263,7 @@ namespace ompl_scope
         int sequenceLength_{4};
         bool secondaryYaw_{true};
         double viewpointTolerance_{0.2};  // faster on every EPEE scene (ScopePlanner.md)
-        double commitRadius_{1.0};        // 24 paired runs on 6 scenes: -2.2 % mean, 16 faster (RESULTS.md)
+        double commitRadius_{1.0};        // 25 paired runs on 6 scenes: -2.5 % mean, 16 faster (RESULTS.md)
 
         // Per iteration: the search start and which nodes are seen from it (segment checks are
         // the costly part of a route; candidates share their first nodes).
