@@ -1,4 +1,5 @@
-"""Shared helpers of the analysis scripts: read an ompl_benchmark_statistics database."""
+"""Shared helpers of the analysis scripts: read an ompl_benchmark_statistics database or a run's CSV files."""
+import csv
 import math
 import os
 import sqlite3
@@ -64,3 +65,20 @@ def order_planners(names):
             return (1, n)
         return (0, len(pref), n)
     return sorted(names, key=key)
+
+
+def read_csv(path, fields):
+    """Rows of a run's CSV file as dicts, the given fields as floats (a clear error names the file,
+    the row and the field)."""
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.DictReader(f))
+    except OSError as e:
+        raise SystemExit(f"{path}: cannot read ({e.strerror})")
+    for i, r in enumerate(rows):
+        for k in fields:
+            try:
+                r[k] = float(r[k])
+            except (KeyError, TypeError, ValueError):
+                raise SystemExit(f"{path}: row {i + 2}: field '{k}' missing or not a number")
+    return rows

@@ -11,25 +11,19 @@ the horizontal velocity turns (rad/s, over the frames above 0.3 m/s; a path of m
 is flown slower, each turn taking braking and accelerating). Prints one Markdown table of the means
 over the runs of each scene and planner.
 """
-import csv
 import math
 import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import read_csv  # noqa: E402
 
 SHARES = (0.5, 0.9, 0.95, 0.99)
 FAST = 1.8
 
 
-def read_rows(path, fields):
-    try:
-        with open(path, newline="") as f:
-            return [[float(r[k]) for k in fields] for r in csv.DictReader(f)]
-    except (OSError, KeyError, ValueError) as e:
-        raise SystemExit(f"{path}: cannot read {', '.join(fields)} ({e})")
-
-
 def flight(path):
-    rows = read_rows(path, ("t", "vx", "vy", "vz"))
+    rows = [[r[k] for k in ("t", "vx", "vy", "vz")] for r in read_csv(path, ("t", "vx", "vy", "vz"))]
     fast = turn = slow_t = 0.0
     for (t0, x0, y0, z0), (t1, x1, y1, z1) in zip(rows, rows[1:]):
         dt = t1 - t0
@@ -44,7 +38,7 @@ def flight(path):
 
 
 def share_times(path):
-    rows = read_rows(path, ("t", "coverage_m3"))
+    rows = [(r["t"], r["coverage_m3"]) for r in read_csv(path, ("t", "coverage_m3"))]
     if not rows:
         raise SystemExit(f"{path}: no samples")
     final = rows[-1][1]

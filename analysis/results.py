@@ -230,22 +230,22 @@ def heading(study, title):
     return out
 
 
+def take_option(args, name, default):
+    """The value after name in args (both removed from args), or default when name is absent."""
+    if name not in args:
+        return default
+    i = args.index(name)
+    if i + 1 >= len(args):
+        fail(f"{name}: missing value")
+    value = args[i + 1]
+    del args[i:i + 2]
+    return value
+
+
 def main(argv):
     args = list(argv)
-    out = os.path.join(ROOT, "benchmarks", "RESULTS.md")
-    if "--out" in args:
-        i = args.index("--out")
-        if i + 1 >= len(args):
-            fail("--out: missing value")
-        out = args[i + 1]
-        del args[i:i + 2]
-    note = None
-    if "--note" in args:
-        i = args.index("--note")
-        if i + 1 >= len(args):
-            fail("--note: missing value")
-        note = args[i + 1]
-        del args[i:i + 2]
+    out = take_option(args, "--out", os.path.join(ROOT, "benchmarks", "RESULTS.md"))
+    note = take_option(args, "--note", None)
     if len(args) != 1:
         raise SystemExit(__doc__)
     studies = args[0]

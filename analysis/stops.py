@@ -14,27 +14,15 @@ map (hint = -1: the trajectory stage's A* found another way). A detour means the
 way around.
 """
 import bisect
-import csv
 import math
+import os
 import sys
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from common import read_csv  # noqa: E402
 
 FAST, SLOW = 1.5, 0.5
 DETOUR = 3.0
-
-
-def read_csv(path, fields):
-    try:
-        with open(path, newline="") as f:
-            rows = list(csv.DictReader(f))
-    except OSError as e:
-        raise SystemExit(f"{path}: cannot read ({e.strerror})")
-    for i, r in enumerate(rows):
-        for k in fields:
-            try:
-                r[k] = float(r[k])
-            except (KeyError, TypeError, ValueError):
-                raise SystemExit(f"{path}: row {i + 2}: field '{k}' missing or not a number")
-    return rows
 
 
 def profile(run):
