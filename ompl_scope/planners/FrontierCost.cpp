@@ -49,7 +49,7 @@ namespace ompl_scope
         const Eigen::Vector3d d = p1 - p0;
         if (v0.norm() > 1e-3 && d.norm() > 1e-6)
             t += wDir * std::acos(std::clamp(v0.normalized().dot(d.normalized()), -1.0, 1.0));
-        const double tYaw = std::abs(wrapAngle(yaw1 - yaw0)) / limits_.yaw_rate_max;
+        const double tYaw = std::abs(wrapYaw(yaw1 - yaw0)) / limits_.yaw_rate_max;
         return std::max(t, tYaw);
     }
 }  // namespace ompl_scope

@@ -31,7 +31,7 @@ namespace ompl_scope
             TrajectorySample x;
             x.t = i * t.dt();
             x.p = s.p;
-            x.yaw = wrapAngle(s.yaw + yawRate * x.t);
+            x.yaw = wrapYaw(s.yaw + yawRate * x.t);
             x.yaw_rate = yawRate;
             t.push_back(x);
         }

@@ -172,7 +172,7 @@ namespace ompl_scope
     void TimeParameterization::stopYaw(std::vector<TrajectorySample> &out, double yaw0, double yawGoal) const
     {
         // One constant rate that finishes with the motion, or at yaw_rate_max when slower.
-        const double dt = params_.dt, dyaw = wrapAngle(yawGoal - yaw0);
+        const double dt = params_.dt, dyaw = wrapYaw(yawGoal - yaw0);
         const double tYaw = std::abs(dyaw) / (0.99 * limits_.yaw_rate_max);
         const double T = std::max(stats_.position_duration, tYaw);
         const std::size_t N = (std::size_t)std::ceil(T / dt - 1e-9);
@@ -187,7 +187,7 @@ namespace ompl_scope
         for (TrajectorySample &s : out)
         {
             const bool turning = s.t < T - 1e-12;
-            s.yaw = turning ? wrapAngle(yaw0 + rate * s.t) : wrapAngle(yawGoal);
+            s.yaw = turning ? wrapYaw(yaw0 + rate * s.t) : wrapYaw(yawGoal);
             s.yaw_rate = turning ? rate : 0.0;
         }
     }
@@ -201,7 +201,7 @@ namespace ompl_scope
             if ((out[j].p - pass.goal).squaredNorm() < (out[g].p - pass.goal).squaredNorm())
                 g = j;
         const double tg = out[g].t, rateMax = 0.99 * limits_.yaw_rate_max;
-        const double dyaw = wrapAngle(yawGoal - yaw0);
+        const double dyaw = wrapYaw(yawGoal - yaw0);
         stats_.goal_time = tg;
         stats_.yaw_late = std::abs(dyaw) > rateMax * tg + 1e-9;
         if (stats_.yaw_late)
@@ -209,12 +209,12 @@ namespace ompl_scope
         const double rate = tg > 0 ? dyaw / tg : 0.0;
         // After the goal: towards the next target's yaw as far as the rest of the flight allows.
         const double rest = out.back().t - tg;
-        const double dnext = std::isnan(pass.next_yaw) ? 0.0 : wrapAngle(pass.next_yaw - yawGoal);
+        const double dnext = std::isnan(pass.next_yaw) ? 0.0 : wrapYaw(pass.next_yaw - yawGoal);
         const double rate2 = rest > 0 ? std::clamp(dnext / rest, -rateMax, rateMax) : 0.0;
         for (TrajectorySample &s : out)
         {
             const bool before = s.t < tg - 1e-12;
-            s.yaw = before ? wrapAngle(yaw0 + rate * s.t) : wrapAngle(yawGoal + rate2 * (s.t - tg));
+            s.yaw = before ? wrapYaw(yaw0 + rate * s.t) : wrapYaw(yawGoal + rate2 * (s.t - tg));
             s.yaw_rate = before ? rate : rate2;
         }
         out.back().yaw_rate = 0.0;

@@ -6,12 +6,6 @@
 
 namespace ompl_scope
 {
-    double wrapAngle(double a)
-    {
-        a = std::remainder(a, 2.0 * M_PI);  // in [-pi, pi]
-        return a <= -M_PI ? a + 2.0 * M_PI : a;
-    }
-
     double Trajectory::length() const
     {
         double L = 0.0;
@@ -34,7 +28,7 @@ namespace ompl_scope
         s.p = s0.p + u * (s1.p - s0.p);
         s.v = s0.v + u * (s1.v - s0.v);
         s.a = s0.a + u * (s1.a - s0.a);
-        s.yaw = wrapAngle(s0.yaw + u * wrapAngle(s1.yaw - s0.yaw));
+        s.yaw = wrapYaw(s0.yaw + u * wrapYaw(s1.yaw - s0.yaw));
         s.yaw_rate = s0.yaw_rate + u * (s1.yaw_rate - s0.yaw_rate);
         return s;
     }

@@ -1,6 +1,8 @@
 /* ompl_scope: a time-sampled flyable trajectory (position, velocity, acceleration, yaw). */
 #pragma once
 
+#include "ompl_scope/util/Angle.h"
+
 #include <Eigen/Core>
 #include <vector>
 
@@ -65,7 +67,4 @@ namespace ompl_scope
         double goalTime_{-1.0};
         std::vector<TrajectorySample> samples_;
     };
-
-    /** \brief Wraps an angle into (-pi, pi]. */
-    double wrapAngle(double a);
 }  // namespace ompl_scope

@@ -216,7 +216,7 @@ TEST(FaepPlanner, StartsWithAFullTurnOnTheSpot)
         const PlanResult r = faep.plan(ctx);
         ASSERT_EQ(r.status, PlanResult::Status::Goal);
         EXPECT_LT((r.goal - s.position).norm(), 1e-9);
-        EXPECT_NEAR(std::abs(wrapAngle(r.yaw - yaw)), 2 * M_PI / 3, 1e-9);
+        EXPECT_NEAR(std::abs(wrapYaw(r.yaw - yaw)), 2 * M_PI / 3, 1e-9);
         yaw = r.yaw;
     }
     s.yaw = yaw;

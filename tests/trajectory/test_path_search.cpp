@@ -241,7 +241,7 @@ TEST(TrajectoryPlanner, PassesTheGoalAtSpeedAndStopsInKnownFreeSpace)
         ++passed;
         const TrajectorySample g = r.trajectory.sample(r.trajectory.goalTime());
         EXPECT_LE((g.p - req.goal_p).norm(), planner.params().pass_tolerance + 0.03);
-        EXPECT_NEAR(wrapAngle(g.yaw - req.goal_yaw), 0.0, 1e-9);
+        EXPECT_NEAR(wrapYaw(g.yaw - req.goal_yaw), 0.0, 1e-9);
     }
     EXPECT_GT(passed, 10);
 }

@@ -48,7 +48,7 @@ namespace
             ASSERT_NEAR(s[k].t, k * dt, 1e-9);
             const Eigen::Vector3d v = (s[k + 1].p - s[k].p) / dt;
             ASSERT_LE(v.cwiseAbs().maxCoeff(), lim.v_max * 1.01) << "k=" << k;
-            ASSERT_LE(std::abs(wrapAngle(s[k + 1].yaw - s[k].yaw)) / dt, lim.yaw_rate_max * 1.001) << "k=" << k;
+            ASSERT_LE(std::abs(wrapYaw(s[k + 1].yaw - s[k].yaw)) / dt, lim.yaw_rate_max * 1.001) << "k=" << k;
             ASSERT_LE(s[k].v.cwiseAbs().maxCoeff(), lim.v_max * 1.001) << "k=" << k;
             ASSERT_LE(s[k].a.cwiseAbs().maxCoeff(), lim.a_max * 1.001) << "k=" << k;
             if (k > 0)
@@ -69,7 +69,7 @@ namespace
         const TrajectorySample &e = tr.samples().back();
         EXPECT_LE((e.p - w.back()).norm(), 1e-9);
         EXPECT_LE(e.v.norm(), 1e-12);
-        EXPECT_NEAR(wrapAngle(e.yaw - yawGoal), 0.0, 1e-9);
+        EXPECT_NEAR(wrapYaw(e.yaw - yawGoal), 0.0, 1e-9);
         const TrajectorySample past = tr.sample(tr.duration() + 5.0);
         EXPECT_LE((past.p - w.back()).norm(), 1e-9);
         EXPECT_LE(past.v.norm(), 1e-12);
@@ -100,7 +100,7 @@ TEST(TimeParameterization, RandomPolylinesAndVelocitiesRespectLimits)
         SCOPED_TRACE(trial);
         expectEnds(*tr, w, v0, yawG);
         expectLimits(*tr, lim);
-        EXPECT_NEAR(tr->samples().front().yaw, wrapAngle(yaw0), 1e-9);
+        EXPECT_NEAR(tr->samples().front().yaw, wrapYaw(yaw0), 1e-9);
     }
     EXPECT_GT(modes[(int)TimeParamStats::Start::blend], 10);
     EXPECT_GT(modes[(int)TimeParamStats::Start::at_rest], 10);
@@ -237,8 +237,8 @@ TEST(TimeParameterization, PassThroughKeepsSpeedAtTheGoalAndStopsInTheCorridor)
     EXPECT_NEAR(tr->goalTime(), at.t, 1e-12);
     EXPECT_NEAR(tp.stats().goal_time, at.t, 1e-12);
     EXPECT_LT(tr->goalTime(), tr->duration());
-    EXPECT_LT(tr->goalTime(), stop->duration());      // reaches the goal sooner than stopping there
-    EXPECT_NEAR(wrapAngle(at.yaw - 1.0), 0.0, 1e-9);  // the goal's view when passing it
+    EXPECT_LT(tr->goalTime(), stop->duration());    // reaches the goal sooner than stopping there
+    EXPECT_NEAR(wrapYaw(at.yaw - 1.0), 0.0, 1e-9);  // the goal's view when passing it
     // Safety: every step in the corridor, at rest at the tail's end, turned towards next_yaw.
     const auto &s = tr->samples();
     for (std::size_t k = 1; k < s.size(); ++k)

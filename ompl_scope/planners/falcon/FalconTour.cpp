@@ -1,5 +1,7 @@
 #include "ompl_scope/planners/falcon/FalconTour.h"
 
+#include "ompl_scope/tsp/LayeredPath.h"
+
 #include <algorithm>
 #include <cmath>
 
@@ -192,45 +194,24 @@ namespace ompl_scope
             layers.push_back({Viewpoint{*end, 0.0, 0}});
         else if (layers.size() > 1)
             layers.back().resize(1);  // FUEL: only the top view of the last cluster
-        // Dynamic programming over the layered DAG (Dijkstra on a DAG).
         const auto edge =
             [&](const Eigen::Vector3d &a, double ya, const Eigen::Vector3d &b, double yb, const Eigen::Vector3d &v0)
         {
             auto p = paths.free(a, b);
             return p ? paths.time(*p, v0, ya, yb) : 1000.0 + (b - a).norm();
         };
-        std::vector<std::vector<double>> cost(layers.size());
-        std::vector<std::vector<int>> from(layers.size());
-        for (std::size_t l = 0; l < layers.size(); ++l)
+        tsp::LayeredGraph g;
+        for (const auto &layer : layers)
+            g.sizes.push_back(layer.size());
+        g.first = [&](std::size_t j)
+        { return edge(s.position, s.yaw, layers[0][j].position, layers[0][j].yaw, s.velocity); };
+        g.edge = [&](std::size_t l, std::size_t i, std::size_t j)
         {
+            // The end pose keeps the last view's yaw.
             const bool last = end && l + 1 == layers.size();
-            cost[l].assign(layers[l].size(), 1e18);
-            from[l].assign(layers[l].size(), -1);
-            for (std::size_t j = 0; j < layers[l].size(); ++j)
-            {
-                if (l == 0)
-                {
-                    cost[0][j] = edge(s.position, s.yaw, layers[0][j].position, layers[0][j].yaw, s.velocity);
-                    continue;
-                }
-                for (std::size_t i = 0; i < layers[l - 1].size(); ++i)
-                {
-                    const Viewpoint &a = layers[l - 1][i], &b = layers[l][j];
-                    const double c = cost[l - 1][i] +
-                                     edge(a.position, a.yaw, b.position, last ? a.yaw : b.yaw, Eigen::Vector3d::Zero());
-                    if (c < cost[l][j])
-                    {
-                        cost[l][j] = c;
-                        from[l][j] = (int)i;
-                    }
-                }
-            }
-        }
-        // Back-track from the cheapest end node to the first layer.
-        std::size_t l = layers.size() - 1;
-        int j = (int)(std::min_element(cost[l].begin(), cost[l].end()) - cost[l].begin());
-        for (; l > 0; --l)
-            j = from[l][j];
-        return layers[0][j];
+            const Viewpoint &a = layers[l - 1][i], &b = layers[l][j];
+            return edge(a.position, a.yaw, b.position, last ? a.yaw : b.yaw, Eigen::Vector3d::Zero());
+        };
+        return layers[0][tsp::layeredShortestPath(g).front()];
     }
 }  // namespace ompl_scope

@@ -34,7 +34,7 @@ namespace ompl_scope
                 return PlanResult::keep();
             }
             ++spin_;
-            PlanResult r = PlanResult::makeGoal(s.position, wrapAngle(s.yaw + 2.0 * M_PI / 3.0));
+            PlanResult r = PlanResult::makeGoal(s.position, wrapYaw(s.yaw + 2.0 * M_PI / 3.0));
             r.path = {s.position};
             return r;
         }
@@ -53,10 +53,10 @@ namespace ompl_scope
                 pending_ = false;
                 ScopedStage st(ctx.timer, "refine");
                 PlanResult r = second_;
-                FuelPathCost cost(ctx.checker, params_);
+                FuelPathCost cost(ctx.checker, cost_);
                 Waypoints path;
                 r.path.clear();
-                if (cost.length(s.position, r.goal, &path) < params_.unreachable)
+                if (cost.length(s.position, r.goal, &path) < cost_.unreachable)
                     r.path = std::move(path);
                 lastGoal_ = r.goal;
                 return r;
@@ -167,7 +167,7 @@ namespace ompl_scope
             const double ang = std::acos(std::clamp((v.position - s.position).normalized().dot(realDir), -1.0, 1.0));
             if (ang * 180.0 / M_PI >= 120.0)
                 continue;
-            const double d = std::abs(wrapAngle(v.yaw - s.yaw));
+            const double d = std::abs(wrapYaw(v.yaw - s.yaw));
             if (!any || d > maxDiff)
             {
                 maxDiff = d;
@@ -177,9 +177,9 @@ namespace ompl_scope
         }
         if (!any)
             return;
-        const double d2 = std::abs(wrapAngle(r.yaw - middle));
+        const double d2 = std::abs(wrapYaw(r.yaw - middle));
         const double ratio = maxDiff / (maxDiff + d2 + 1e-12);
-        const double timeLb = (maxDiff + d2) * 1.3 / params_.yaw_rate;
+        const double timeLb = (maxDiff + d2) * 1.3 / cost_.yaw_rate;
         const double len = pathLength(r.path);
         const double speed = s.velocity.norm();
         // FAEP keeps the two-stage yaw only when it fits in the flight (time_lb < 2 len / |v|).

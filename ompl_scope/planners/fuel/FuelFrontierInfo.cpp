@@ -56,7 +56,7 @@ namespace ompl_scope
         const Eigen::Vector3d d = p1 - p0;
         if (v0.norm() > 1e-3 && d.norm() > 1e-6)
             t += params.w_dir * std::acos(std::clamp(v0.normalized().dot(d.normalized()), -1.0, 1.0));
-        const double tYaw = std::abs(wrapAngle(yaw1 - yaw0)) / params.yaw_rate;
+        const double tYaw = std::abs(wrapYaw(yaw1 - yaw0)) / params.yaw_rate;
         return std::max(t, tYaw);
     }
 

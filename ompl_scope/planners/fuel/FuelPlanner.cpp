@@ -18,26 +18,7 @@ namespace ompl_scope
         // replanDue() decides whether that is a full replan or a Keep.
         replanPeriod_ = 0.5;
         replanBeforeEnd_ = 0.5;
-        declareParam<double>("w_dir", this, &FuelPlanner::setDirectionWeight, &FuelPlanner::getDirectionWeight,
-                             "0.0:0.1:10.0");
-        declareParam<double>("min_candidate_dist", this, &FuelPlanner::setMinCandidateDistance,
-                             &FuelPlanner::getMinCandidateDistance, "0.0:0.05:3.0");
-        declareParam<int>("refined_num", this, &FuelPlanner::setRefinedNum, &FuelPlanner::getRefinedNum, "1:1:20");
-        declareParam<double>("refined_radius", this, &FuelPlanner::setRefinedRadius, &FuelPlanner::getRefinedRadius,
-                             "0.0:0.5:30.0");
-        declareParam<int>("top_view_num", this, &FuelPlanner::setTopViewNum, &FuelPlanner::getTopViewNum, "1:1:50");
-        declareParam<double>("max_decay", this, &FuelPlanner::setMaxDecay, &FuelPlanner::getMaxDecay, "0.0:0.05:1.0");
-        declareParam<double>("periodic_replan", this, &FuelPlanner::setPeriodicReplan, &FuelPlanner::getPeriodicReplan,
-                             "0.1:0.1:10.0");
-        declareParam<double>("covered_fraction", this, &FuelPlanner::setCoveredFraction,
-                             &FuelPlanner::getCoveredFraction, "0.0:0.05:1.0");
-        declareParam<double>("astar_step", this, &FuelPlanner::setAstarStep, &FuelPlanner::getAstarStep, "0.1:0.1:1.0");
-        declareParam<int>("astar_expansions", this, &FuelPlanner::setAstarExpansions, &FuelPlanner::getAstarExpansions,
-                          "10:10:1000000");
-        declareParam<double>("astar_weight", this, &FuelPlanner::setAstarWeight, &FuelPlanner::getAstarWeight,
-                             "1.0:1.0:100000.0");
-        declareParam<double>("cost_yaw_rate", this, &FuelPlanner::setCostYawRate, &FuelPlanner::getCostYawRate,
-                             "0.0:0.05:6.3");
+        declareFuelSettings(params());
     }
 
     void FuelPlanner::resetExploration()
@@ -75,8 +56,8 @@ namespace ompl_scope
     PlanResult FuelPlanner::replan(const PlanningContext &ctx)
     {
         const VehicleState &s = ctx.state;
-        params_.setVehicle(ctx.problem.vehicle, costYawRate_);
-        FuelPathCost cost(ctx.checker, params_);
+        cost_.setVehicle(ctx.problem.vehicle, costYawRate_);
+        FuelPathCost cost(ctx.checker, cost_);
         lastReplan_ = s.time;
         target_ = -1;
 
@@ -90,7 +71,7 @@ namespace ompl_scope
             {
                 const Viewpoint *v = &e.views.front();
                 for (const auto &w : e.views)
-                    if ((w.position - s.position).norm() >= minDist_)
+                    if ((w.position - s.position).norm() >= refine_.min_dist)
                     {
                         v = &w;
                         break;
@@ -118,9 +99,9 @@ namespace ompl_scope
             for (int i = 0; i < n; ++i)
             {
                 const double L = cost.length(s.position, top[i]->position);
-                any = any || L < params_.unreachable;
+                any = any || L < cost_.unreachable;
                 m(0, i + 1) =
-                    FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw, params_) +
+                    FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw, cost_) +
                     firstLegExtra(ctx, E[i], *top[i], L);
                 lo = std::min(lo, m(0, i + 1));
             }
@@ -163,7 +144,7 @@ namespace ompl_scope
             target_ = E[refined.slots.front()].id;
             r = PlanResult::makeGoal(g.position, g.yaw, target_);
             Waypoints path;
-            if (cost.length(s.position, g.position, &path) < params_.unreachable)
+            if (cost.length(s.position, g.position, &path) < cost_.unreachable)
                 r.path = std::move(path);
             if (refined.views.size() > 1)  // the refined tour's next viewpoint: passed towards at speed
             {
@@ -195,7 +176,7 @@ namespace ompl_scope
         std::vector<const std::vector<Viewpoint> *> views;
         for (int k : tour)
             views.push_back(&E[k].views);
-        const FuelRefined fr = fuelRefine(ctx.state, cost, views, refineConfig());
+        const FuelRefined fr = fuelRefine(ctx.state, cost, views, refine_);
         Refined out;
         for (std::size_t l = 0; l < fr.count; ++l)
             out.slots.push_back((std::size_t)tour[l]);

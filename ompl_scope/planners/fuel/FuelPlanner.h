@@ -4,6 +4,7 @@
 #include "ompl_scope/planners/ExplorationPlanner.h"
 #include "ompl_scope/planners/fuel/FuelFrontierInfo.h"
 #include "ompl_scope/planners/fuel/FuelRefine.h"
+#include "ompl_scope/planners/fuel/FuelSettings.h"
 
 #include <string>
 #include <vector>
@@ -24,7 +25,7 @@ namespace ompl_scope
         B. Zhou, Y. Zhang, X. Chen and S. Shen, FUEL: Fast UAV Exploration Using Incremental
         Frontier Structure and Hierarchical Planning, IEEE Robotics and Automation Letters 6(2),
         779-786, 2021. [[DOI]](https://doi.org/10.1109/LRA.2021.3051563) */
-    class FuelPlanner : public ExplorationPlanner
+    class FuelPlanner : public ExplorationPlanner, public FuelSettings
     {
     public:
         /** \brief Planner on si, named name (FAEP derives from it). */
@@ -38,55 +39,6 @@ namespace ompl_scope
 
         /** \brief Cluster ids of the last global tour, in visiting order. */
         const std::vector<int> &lastTour() const { return tour_; }
-
-        /** \brief Heading-change weight of the first leg (s/rad). */
-        void setDirectionWeight(double w) { params_.w_dir = w; }
-        /** \brief Heading-change weight of the first leg (s/rad). */
-        double getDirectionWeight() const { return params_.w_dir; }
-        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
-        void setMinCandidateDistance(double d) { minDist_ = d; }
-        /** \brief Viewpoints closer than this to the vehicle are skipped (m). */
-        double getMinCandidateDistance() const { return minDist_; }
-        /** \brief Most clusters in the local refinement. */
-        void setRefinedNum(int n) { refinedNum_ = n; }
-        /** \brief Most clusters in the local refinement. */
-        int getRefinedNum() const { return refinedNum_; }
-        /** \brief Refinement stops after a cluster farther than this (once 2 are in) (m). */
-        void setRefinedRadius(double r) { refinedRadius_ = r; }
-        /** \brief Refinement radius (m). */
-        double getRefinedRadius() const { return refinedRadius_; }
-        /** \brief Most viewpoints per refined cluster. */
-        void setTopViewNum(int n) { topViewNum_ = n; }
-        /** \brief Most viewpoints per refined cluster. */
-        int getTopViewNum() const { return topViewNum_; }
-        /** \brief Refined viewpoints keep a gain above this fraction of the best. */
-        void setMaxDecay(double d) { maxDecay_ = d; }
-        /** \brief Refined viewpoints' gain fraction. */
-        double getMaxDecay() const { return maxDecay_; }
-        /** \brief Periodic replan (s). */
-        void setPeriodicReplan(double s) { periodic_ = s; }
-        /** \brief Periodic replan (s). */
-        double getPeriodicReplan() const { return periodic_; }
-        /** \brief Fraction of a cluster's cells whose loss triggers a replan. */
-        void setCoveredFraction(double f) { coveredFraction_ = f; }
-        /** \brief Covered fraction. */
-        double getCoveredFraction() const { return coveredFraction_; }
-        /** \brief A* lattice step (m). */
-        void setAstarStep(double s) { params_.astar_step = s; }
-        /** \brief A* lattice step (m). */
-        double getAstarStep() const { return params_.astar_step; }
-        /** \brief A* expansion bound. */
-        void setAstarExpansions(int n) { params_.astar_expansions = (std::size_t)n; }
-        /** \brief A* expansion bound. */
-        int getAstarExpansions() const { return (int)params_.astar_expansions; }
-        /** \brief A* heuristic weight. */
-        void setAstarWeight(double w) { params_.astar_weight = w; }
-        /** \brief A* heuristic weight. */
-        double getAstarWeight() const { return params_.astar_weight; }
-        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit. */
-        void setCostYawRate(double y) { costYawRate_ = y; }
-        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit. */
-        double getCostYawRate() const { return costYawRate_; }
 
     protected:
         /** \brief The layered-graph result: the chosen viewpoint per refined cluster. */
@@ -110,8 +62,6 @@ namespace ompl_scope
         /** \brief The full pipeline (viewpoints, cost matrix, TSP, refinement). */
         PlanResult replan(const PlanningContext &ctx);
 
-        /** \brief Cost settings (v and yd are set from the problem at each replan). */
-        FuelCostParams params_;
         /** \brief The FIS. */
         FuelFrontierInfo fis_;
         /** \brief Id of the cluster targeted, -1 when none. */
@@ -121,22 +71,8 @@ namespace ompl_scope
         /** \brief Simulated time of the last full replan. */
         double lastReplan_{-1e9};
 
-        /** \brief The refinement settings from the declared parameters. */
-        FuelRefineConfig refineConfig() const
-        {
-            return FuelRefineConfig{refinedNum_, refinedRadius_, topViewNum_, maxDecay_, minDist_};
-        }
-
     private:
         Refined refine(const PlanningContext &ctx, FuelPathCost &cost, const std::vector<int> &tour);
-        double minDist_{0.75};
-        int refinedNum_{7};
-        double refinedRadius_{5.0};
-        int topViewNum_{15};
-        double maxDecay_{0.8};
-        double periodic_{1.5};
-        double coveredFraction_{0.2};
-        double costYawRate_{0.0};
         std::vector<int> tour_;
         std::vector<std::string> log_;
     };

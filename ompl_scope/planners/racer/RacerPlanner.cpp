@@ -114,7 +114,7 @@ namespace ompl_scope
         replanPeriod_ = 0.2;
         replanBeforeEnd_ = 0.2;
         refine_.min_dist = 0.5;
-        params_.astar_step = 0.3;
+        cost_.astar_step = 0.3;
         using P = RacerPlanner;
         declareParam<double>("grid_size", this, &P::setGridSize, &P::getGridSize, "1.0:0.5:20.0");
         declareParam<int>("min_free", this, &P::setMinFree, &P::getMinFree, "0:100:1000000");
@@ -122,19 +122,7 @@ namespace ompl_scope
         declareParam<double>("consistent_cost", this, &P::setConsistentCost, &P::getConsistentCost, "-50.0:0.5:50.0");
         declareParam<double>("consistent_cost2", this, &P::setStraightPenalty, &P::getStraightPenalty, "0.0:0.5:50.0");
         declareParam<double>("near_radius", this, &P::setNearRadius, &P::getNearRadius, "0.0:0.5:50.0");
-        declareParam<double>("w_dir", this, &P::setDirectionWeight, &P::getDirectionWeight, "0.0:0.1:10.0");
-        declareParam<double>("min_candidate_dist", this, &P::setMinCandidateDistance, &P::getMinCandidateDistance,
-                             "0.0:0.05:3.0");
-        declareParam<int>("refined_num", this, &P::setRefinedNum, &P::getRefinedNum, "1:1:20");
-        declareParam<double>("refined_radius", this, &P::setRefinedRadius, &P::getRefinedRadius, "0.0:0.5:30.0");
-        declareParam<int>("top_view_num", this, &P::setTopViewNum, &P::getTopViewNum, "1:1:50");
-        declareParam<double>("max_decay", this, &P::setMaxDecay, &P::getMaxDecay, "0.0:0.05:1.0");
-        declareParam<double>("periodic_replan", this, &P::setPeriodicReplan, &P::getPeriodicReplan, "0.1:0.1:10.0");
-        declareParam<double>("covered_fraction", this, &P::setCoveredFraction, &P::getCoveredFraction, "0.0:0.05:1.0");
-        declareParam<double>("astar_step", this, &P::setAstarStep, &P::getAstarStep, "0.1:0.1:1.0");
-        declareParam<int>("astar_expansions", this, &P::setAstarExpansions, &P::getAstarExpansions, "10:10:1000000");
-        declareParam<double>("astar_weight", this, &P::setAstarWeight, &P::getAstarWeight, "1.0:1.0:100000.0");
-        declareParam<double>("cost_yaw_rate", this, &P::setCostYawRate, &P::getCostYawRate, "0.0:0.05:6.3");
+        declareFuelSettings(params());
     }
 
     RacerPlanner::~RacerPlanner() = default;
@@ -194,7 +182,7 @@ namespace ompl_scope
         if (!ctx.checker.isFreeInGrid(a) || !ctx.checker.isFreeInGrid(b))
             return -1.0;
         const double L = cost.length(a, b);
-        return L < params_.unreachable ? L : -1.0;
+        return L < cost_.unreachable ? L : -1.0;
     }
 
     double RacerPlanner::endCost(const PlanningContext &ctx, FuelPathCost &cost, const Eigen::Vector3d &a,
@@ -203,15 +191,15 @@ namespace ompl_scope
         // RACER's grid legs: the path length, or the distance plus consistent_cost2 without a path.
         // A known-free path cannot end at a b that is not free (a next cell's centre in unknown
         // space), so no search is run then; a may be anywhere (searches escape an invalid start).
-        const double L = ctx.checker.isFreeInGrid(b) ? cost.length(a, b) : params_.unreachable;
-        return L < params_.unreachable ? L : (b - a).norm() + tourCosts_.penalty;
+        const double L = ctx.checker.isFreeInGrid(b) ? cost.length(a, b) : cost_.unreachable;
+        return L < cost_.unreachable ? L : (b - a).norm() + tourCosts_.penalty;
     }
 
     PlanResult RacerPlanner::replan(const PlanningContext &ctx)
     {
         const VehicleState &s = ctx.state;
-        params_.setVehicle(ctx.problem.vehicle, costYawRate_);
-        FuelPathCost cost(ctx.checker, params_);
+        cost_.setVehicle(ctx.problem.vehicle, costYawRate_);
+        FuelPathCost cost(ctx.checker, cost_);
         {
             ScopedStage st(ctx.timer, "viewpoints");
             fis_.syncEntries(ctx.frontier, ctx.blacklist);
@@ -360,7 +348,7 @@ namespace ompl_scope
                 for (int i = 1; i <= k; ++i)
                 {
                     m(i, 0) = big;
-                    m(i, n - 1) = endCost(ctx, cost, E[slots[i - 1]].views.front().position, *next) / params_.v_max;
+                    m(i, n - 1) = endCost(ctx, cost, E[slots[i - 1]].views.front().position, *next) / cost_.v_max;
                     m(n - 1, i) = big;
                 }
                 m(0, n - 1) = big;
@@ -417,7 +405,7 @@ namespace ompl_scope
         rec.mode = slots.size() == 1 ? 1 : 2;
         FuelRefineEnd end;
         if (slots.size() == 1 && next)
-            end = [&](const Viewpoint &v) { return endCost(ctx, cost, v.position, *next) / params_.v_max; };
+            end = [&](const Viewpoint &v) { return endCost(ctx, cost, v.position, *next) / cost_.v_max; };
         const FuelRefined fr = fuelRefine(s, cost, views, refine_, end);
         return goal(ctx, cost, (std::size_t)order.front(), fr.views.front());
     }
@@ -427,7 +415,7 @@ namespace ompl_scope
         target_ = fis_.entries()[slot].id;
         PlanResult r = PlanResult::makeGoal(vp.position, vp.yaw, target_);
         Waypoints path;
-        if (cost.length(ctx.state.position, vp.position, &path) < params_.unreachable)
+        if (cost.length(ctx.state.position, vp.position, &path) < cost_.unreachable)
             r.path = std::move(path);
         lastGoal_ = r.goal;
         return r;

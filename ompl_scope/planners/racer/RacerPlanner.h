@@ -4,6 +4,7 @@
 #include "ompl_scope/planners/ExplorationPlanner.h"
 #include "ompl_scope/planners/fuel/FuelFrontierInfo.h"
 #include "ompl_scope/planners/fuel/FuelRefine.h"
+#include "ompl_scope/planners/fuel/FuelSettings.h"
 #include "ompl_scope/planners/racer/RacerGrid.h"
 #include "ompl_scope/tsp/CostMatrix.h"
 
@@ -61,7 +62,7 @@ namespace ompl_scope
         @par External documentation
         B. Zhou, H. Xu, S. Shen, "RACER: Rapid Collaborative Exploration with a Decentralized
         Multi-UAV System", IEEE Transactions on Robotics, 2023. */
-    class RacerPlanner : public ExplorationPlanner
+    class RacerPlanner : public ExplorationPlanner, public FuelSettings
     {
     public:
         /** \brief Planner on si. */
@@ -103,54 +104,6 @@ namespace ompl_scope
         void setNearRadius(double v) { tourCosts_.near = v; }
         /** \brief Vehicle-to-cell A* radius (m) (`near_radius`). */
         double getNearRadius() const { return tourCosts_.near; }
-        /** \brief Heading-change weight of the first leg (s/rad) (`w_dir`). */
-        void setDirectionWeight(double w) { params_.w_dir = w; }
-        /** \brief Heading-change weight of the first leg (s/rad) (`w_dir`). */
-        double getDirectionWeight() const { return params_.w_dir; }
-        /** \brief Viewpoints closer than this are skipped (m) (`min_candidate_dist`). */
-        void setMinCandidateDistance(double d) { refine_.min_dist = d; }
-        /** \brief Viewpoints closer than this are skipped (m) (`min_candidate_dist`). */
-        double getMinCandidateDistance() const { return refine_.min_dist; }
-        /** \brief Most clusters refined (`refined_num`). */
-        void setRefinedNum(int n) { refine_.clusters = n; }
-        /** \brief Most clusters refined (`refined_num`). */
-        int getRefinedNum() const { return refine_.clusters; }
-        /** \brief Refinement radius (m) (`refined_radius`). */
-        void setRefinedRadius(double r) { refine_.radius = r; }
-        /** \brief Refinement radius (m) (`refined_radius`). */
-        double getRefinedRadius() const { return refine_.radius; }
-        /** \brief Most viewpoints per refined cluster (`top_view_num`). */
-        void setTopViewNum(int n) { refine_.views = n; }
-        /** \brief Most viewpoints per refined cluster (`top_view_num`). */
-        int getTopViewNum() const { return refine_.views; }
-        /** \brief Refined viewpoints' gain fraction (`max_decay`). */
-        void setMaxDecay(double d) { refine_.decay = d; }
-        /** \brief Refined viewpoints' gain fraction (`max_decay`). */
-        double getMaxDecay() const { return refine_.decay; }
-        /** \brief Periodic replan (s) (`periodic_replan`). */
-        void setPeriodicReplan(double s) { periodic_ = s; }
-        /** \brief Periodic replan (s) (`periodic_replan`). */
-        double getPeriodicReplan() const { return periodic_; }
-        /** \brief Fraction of a cluster's cells whose loss triggers a replan (`covered_fraction`). */
-        void setCoveredFraction(double f) { coveredFraction_ = f; }
-        /** \brief Fraction of a cluster's cells whose loss triggers a replan (`covered_fraction`). */
-        double getCoveredFraction() const { return coveredFraction_; }
-        /** \brief A* lattice step (m) (`astar_step`). */
-        void setAstarStep(double s) { params_.astar_step = s; }
-        /** \brief A* lattice step (m) (`astar_step`). */
-        double getAstarStep() const { return params_.astar_step; }
-        /** \brief A* expansion bound (`astar_expansions`). */
-        void setAstarExpansions(int n) { params_.astar_expansions = (std::size_t)n; }
-        /** \brief A* expansion bound (`astar_expansions`). */
-        int getAstarExpansions() const { return (int)params_.astar_expansions; }
-        /** \brief A* heuristic weight (`astar_weight`). */
-        void setAstarWeight(double w) { params_.astar_weight = w; }
-        /** \brief A* heuristic weight (`astar_weight`). */
-        double getAstarWeight() const { return params_.astar_weight; }
-        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit (`cost_yaw_rate`). */
-        void setCostYawRate(double y) { costYawRate_ = y; }
-        /** \brief Yaw rate of the cost (rad/s); 0 = the vehicle's limit (`cost_yaw_rate`). */
-        double getCostYawRate() const { return costYawRate_; }
 
     private:
         struct Record;
@@ -170,11 +123,6 @@ namespace ompl_scope
 
         RacerGridConfig gridCfg_;
         RacerTourCosts tourCosts_;
-        FuelRefineConfig refine_;
-        FuelCostParams params_;
-        double periodic_{1.5};
-        double coveredFraction_{0.2};
-        double costYawRate_{0.0};
         std::unique_ptr<RacerGrid> grid_;
         FuelFrontierInfo fis_;
         std::vector<int> gridTour_;
