@@ -48,12 +48,13 @@ def collect(dirs):
         mean, _ = common.mean_std(vals("planning_time_mean_ms", "planning_ms_mean"))
         p95, _ = common.mean_std(vals("planning_time_p95_ms", "planning_ms_p95"))
         rss = max(vals("peak_rss_mb", "peak_rss"), default=None)
+        proc = max(vals("process_peak_rss_mb"), default=None)
         rtf = [float(first(r, "exploration_time_s", "exploration_time")) / float(first(r, "wall_time_s", "sim_wall_time"))
                for r in rs if first(r, "exploration_time_s", "exploration_time") and first(r, "wall_time_s", "sim_wall_time")]
         out.append(dict(family=family(scene), scene=scene, planner=planner, runs=len(rs),
                         completed=sum(1 for r in rs if first(r, "exploration_completed", "completed")),
                         volume=volume.get(scene), planning_ms_mean=mean, planning_ms_p95=p95,
-                        peak_rss_mb=rss, realtime=min(rtf) if rtf else None))
+                        peak_rss_mb=rss, process_peak_rss_mb=proc, realtime=min(rtf) if rtf else None))
     # Growth within a family: each scene's planning mean over the family's smallest scene's.
     for r in out:
         same = [o for o in out if o["family"] == r["family"] and o["planner"] == r["planner"]
@@ -72,7 +73,7 @@ def fmt(x, spec):
 
 def write_table(rows, outdir):
     keys = ["family", "scene", "volume", "planner", "runs", "completed", "planning_ms_mean",
-            "planning_ms_p95", "growth", "peak_rss_mb", "realtime"]
+            "planning_ms_p95", "growth", "peak_rss_mb", "process_peak_rss_mb", "realtime"]
     tmp = os.path.join(outdir, "scale.csv.tmp")
     with open(tmp, "w", newline="") as f:
         w = csv.DictWriter(f, fieldnames=keys, extrasaction="ignore")
@@ -80,13 +81,14 @@ def write_table(rows, outdir):
         w.writerows(rows)
     os.replace(tmp, os.path.join(outdir, "scale.csv"))
     lines = ["| scene | task box (m³) | planner | completed | planning mean (ms) | planning p95 (ms) "
-             "| mean / smallest of family | peak RSS (MB) | real-time factor (min) |",
-             "| --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
+             "| mean / smallest of family | peak RSS (MB) | with the outputs (MB) | real-time factor (min) |",
+             "| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |"]
     for r in rows:
         lines.append(f"| {r['scene']} | {fmt(r['volume'], '.0f')} | {r['planner']} | "
                      f"{r['completed']}/{r['runs']} | {fmt(r['planning_ms_mean'], '.2f')} | "
                      f"{fmt(r['planning_ms_p95'], '.2f')} | {fmt(r['growth'], '.2f')}x | "
-                     f"{fmt(r['peak_rss_mb'], '.0f')} | {fmt(r['realtime'], '.1f')}x |")
+                     f"{fmt(r['peak_rss_mb'], '.0f')} | {fmt(r['process_peak_rss_mb'], '.0f')} | "
+                     f"{fmt(r['realtime'], '.1f')}x |")
     tmp = os.path.join(outdir, "scale.md.tmp")
     with open(tmp, "w") as f:
         f.write("\n".join(lines) + "\n")

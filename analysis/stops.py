@@ -11,7 +11,9 @@ Detours (goals.csv with path_m): each new goal (more than 0.3 m from the one
 before) whose built path is more than DETOUR m longer than the straight line from the vehicle;
 "excess" sums those extra metres, "blocked" counts new goals whose path hint was blocked on the
 map (hint = -1: the trajectory stage's A* found another way). A detour means the planner chose the goal for a cost that did not see the
-way around.
+way around. "Passed at speed" is the share of the built trajectories that go on beyond their goal
+(goals.csv `passes`); the others come to rest at it (no free tail, or a goal yaw the pass cannot
+reach in time).
 """
 import bisect
 import math
@@ -58,9 +60,18 @@ def profile(run):
         "between": dt * sum(SLOW <= v < FAST for v in speed),
         "above_fast": dt * sum(v >= FAST for v in speed),
         "goals": len(goals),
+        "passed": passed_share(goals),
         **kinds,
         **detours,
     }
+
+
+def passed_share(goals):
+    """Share of the built trajectories that pass their goal at speed (goals.csv `passes`)."""
+    built = [g for g in goals if g.get("built") == "1"]
+    if not built or "passes" not in built[0]:
+        return None
+    return sum(g["passes"] == "1" for g in built) / len(built)
 
 
 def detour_stats(traj, goals, run):
@@ -94,13 +105,14 @@ def main(argv):
         raise SystemExit(__doc__)
     profiles = [(run, profile(run.rstrip("/"))) for run in argv[1:]]  # every input read before any output
     print(f"| run | time (s) | < {SLOW} m/s (s) | {SLOW}-{FAST} m/s (s) | >= {FAST} m/s (s) | goals | stops | "
-          f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints | passed at speed |")
+    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
     for run, p in profiles:
         stops = p["arrival"] + p["reversal"] + p["turn"]
         print(f"| {run} | {p['time']:.1f} | {p['below_slow']:.1f} | {p['between']:.1f} | {p['above_fast']:.1f} | "
               f"{p['goals']} | {stops} | {p['arrival']} | {p['reversal']} | {p['turn']} | "
-              + ("- | - | - |" if p["detours"] is None else f"{p['detours']} | {p['excess']:.0f} | {p['blocked']} |"))
+              + ("- | - | - |" if p["detours"] is None else f"{p['detours']} | {p['excess']:.0f} | {p['blocked']} |")
+              + (" - |" if p["passed"] is None else f" {100 * p['passed']:.0f} % |"))
 
 
 if __name__ == "__main__":

@@ -13,6 +13,8 @@
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
 
+#include <sys/resource.h>
+
 #include <cmath>
 #include <filesystem>
 #include <sstream>
@@ -190,6 +192,11 @@ namespace ompl_scope
                             ep->lastResult());
                     writeRunOutputs(job.dir, info, ep->lastResult(), setup.simulator(), *ep);
                     writeExtras(job.dir, ep->lastResult(), setup.simulator());
+                    // peak_rss_mb ends with the exploration; this one includes writing the outputs
+                    // (map, replay, skeleton) and, for the oracle, its observability analysis.
+                    rusage ru{};
+                    getrusage(RUSAGE_SELF, &ru);
+                    run["process_peak_rss_mb REAL"] = num(ru.ru_maxrss / 1024.0);
                 });
 
             ompl::tools::Benchmark::Request req;

@@ -148,10 +148,11 @@ namespace ompl_scope
         writeFileAtomically(dir + "/goals.csv",
                             [&](std::ostream &os)
                             {
-                                os << "t,x,y,z,yaw,built,path_m,hint\n" << std::fixed << std::setprecision(4);
+                                os << "t,x,y,z,yaw,built,path_m,hint,passes\n" << std::fixed << std::setprecision(4);
                                 for (const auto &g : r.goals)
                                     os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw
-                                       << ',' << (g.built ? 1 : 0) << ',' << g.path_m << ',' << g.hint << '\n';
+                                       << ',' << (g.built ? 1 : 0) << ',' << g.path_m << ',' << g.hint << ','
+                                       << (g.passes ? 1 : 0) << '\n';
                             });
         sim.mirror().writeBinary(dir + "/map.bt");
         writeFileAtomically(dir + "/map_topdown.pgm", [&](std::ostream &os) { writeTopDown(os, sim.map()); });

@@ -37,6 +37,9 @@ namespace ompl_scope
         /** \brief 1: the built path follows the planner's path hint; 0: the planner gave none (the
             stage's A* found the path); -1: the hint was blocked on the map (A* found the path). */
         int hint{0};
+        /** \brief True when the built trajectory passes the goal at speed (it goes on beyond it),
+            false when it comes to rest at the goal (no free tail, or a goal yaw the pass cannot reach in time). */
+        bool passes{false};
     };
 
     /** \brief The state of a run at one frame: what the benchmark log samples as progress. */

@@ -291,6 +291,7 @@ namespace ompl_scope
             {
                 g.path_m = pathLength(a.built->waypoints);
                 g.hint = a.built->fromHint;
+                g.passes = !a.built->tail.empty();
             }
             res.goals.push_back(g);
         }

@@ -63,9 +63,10 @@ namespace
                 {
                     const std::string &k = kv.first;
                     const bool wall = k == "time REAL" || k == "memory REAL" || k == "wall_time_s REAL" ||
-                                      k == "peak_rss_mb REAL" || k.rfind("planning_time_", 0) == 0 ||
-                                      k.rfind("replan_time_", 0) == 0 || k.rfind("cycle_time_", 0) == 0 ||
-                                      k.rfind("stage_", 0) == 0 || k.rfind("perception_", 0) == 0;
+                                      k == "peak_rss_mb REAL" || k == "process_peak_rss_mb REAL" ||
+                                      k.rfind("planning_time_", 0) == 0 || k.rfind("replan_time_", 0) == 0 ||
+                                      k.rfind("cycle_time_", 0) == 0 || k.rfind("stage_", 0) == 0 ||
+                                      k.rfind("perception_", 0) == 0;
                     if (!wall)
                         v += k + "=" + kv.second + ";";
                 }
@@ -156,6 +157,7 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     ASSERT_EQ(run({"/usr/bin/python3", analysis + "stops.py", runDir}, &out), 0);
     EXPECT_NE(out.find("| " + runDir + " |"), std::string::npos) << out;
     EXPECT_EQ(out.find("| - | - | - |"), std::string::npos) << out;
+    EXPECT_NE(out.find(" % |\n"), std::string::npos) << out;  // the share passed at speed
 }
 
 TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)

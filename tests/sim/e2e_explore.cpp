@@ -95,16 +95,20 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     std::istringstream goals(slurp(out / "goals.csv"));
     std::string row;
     ASSERT_TRUE(std::getline(goals, row));
-    EXPECT_EQ(row, "t,x,y,z,yaw,built,path_m,hint");
-    int rows = 0, unbuilt = 0;
+    EXPECT_EQ(row, "t,x,y,z,yaw,built,path_m,hint,passes");
+    int rows = 0, unbuilt = 0, passes = 0;
     double lastT = -1.0;
     while (std::getline(goals, row))
     {
         double t = 0, x, y, z, yaw, pathM = -1.0;
-        int built = 0, hint = -1;
-        ASSERT_EQ(
-            std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d", &t, &x, &y, &z, &yaw, &built, &pathM, &hint), 8)
+        int built = 0, hint = -1, pass = -1;
+        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d,%d", &t, &x, &y, &z, &yaw, &built, &pathM,
+                              &hint, &pass),
+                  9)
             << row;
+        // Only a built trajectory can pass its goal.
+        EXPECT_TRUE(pass == 0 || (pass == 1 && built)) << row;
+        passes += pass;
         // A built path is at least as long as the straight line to the goal; an unbuilt one has none.
         if (built)
             EXPECT_GT(pathM, 0.0) << row;
@@ -119,6 +123,10 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     }
     EXPECT_GT(rows, 4);
     EXPECT_EQ(unbuilt, jsonNumber(s, "failed_goals"));
+    // The shared stage passes goals at speed (pass-through on): some trajectories go on beyond their
+    // goal, the others (a goal yaw too far to turn in time, no free tail) stop at it.
+    EXPECT_GT(passes, 0);
+    EXPECT_LT(passes, rows - unbuilt + 1);
     octomap::OcTree tree(0.1);
     ASSERT_TRUE(tree.readBinary((out / "map.bt").string()));
     EXPECT_GT(tree.getNumLeafNodes(), 1000u);

@@ -5,7 +5,7 @@ Left out: row ids (they follow import order) and what the wall clock or the allo
 import sqlite3
 import sys
 
-WALL = {"time", "memory", "wall_time_s", "peak_rss_mb", "planning_time_so_far_s"}
+WALL = {"time", "memory", "wall_time_s", "peak_rss_mb", "process_peak_rss_mb", "planning_time_so_far_s"}
 WALL_PREFIXES = ("planning_time_", "replan_time_", "cycle_time_", "stage_", "perception_")
 IDS = {"id", "experimentid", "plannerid"}
 
