@@ -158,6 +158,11 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     EXPECT_NE(out.find("| " + runDir + " |"), std::string::npos) << out;
     EXPECT_EQ(out.find("| - | - | - |"), std::string::npos) << out;
     EXPECT_NE(out.find(" % |\n"), std::string::npos) << out;  // the share passed at speed
+    // pace.py on the study: a row per scene and planner, its shares and the yawing columns filled.
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "pace.py", root() + "/full"}, &out), 0);
+    EXPECT_NE(out.find("| bench_tiny | nearest_frontier | "), std::string::npos) << out;
+    EXPECT_NE(out.find("| yawing at 1.2 rad/s or more | speed meanwhile (m/s) |"), std::string::npos) << out;
+    EXPECT_EQ(out.find("nan"), std::string::npos) << out;
 }
 
 TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)
