@@ -7,8 +7,9 @@ writes command.txt into every study folder). Known folders, each optional:
   table1/         ompl_scope_benchmark on the paper's scenes, every planner (Table I)
   procedural/     ompl_scope_benchmark on the procedural problems of problems/
   ablations/      ompl_scope_benchmark of SCOPE and its scope_* variants (Table II)
-  scale/          the scale study: one ompl_scope_benchmark folder per scene size inside
-                  (analysis/scale.py makes its table and figure)
+  scale/          the scale study: ompl_scope_benchmark folders inside, each with the scene
+                  sizes it ran (analysis/scale.py makes a table and figure per folder; its
+                  title.txt, if any, heads it)
   observability/  one ompl_scope_scene_info JSON per scene (<scene>.json)
   soak/           soak.txt: the output of ompl_scope_soak
 
@@ -192,24 +193,34 @@ def soak_section(study):
 
 
 def scale_section(study, outdir):
-    """analysis/scale.py over the benchmark studies inside study/ (one per scene size)."""
+    """analysis/scale.py over each benchmark study inside study/ (one table and figure per study: a
+    study run alone on the machine is not pooled with one run under load)."""
     dirs = sorted(os.path.join(study, d) for d in os.listdir(study)
                   if os.path.exists(os.path.join(study, d, "results.db")))
     if not dirs:
         fail(f"{study}: no benchmark study (a folder with results.db) inside")
-    dest = os.path.join(outdir, "results", "scale")
-    os.makedirs(dest, exist_ok=True)
     script = os.path.join(os.path.dirname(os.path.abspath(__file__)), "scale.py")
-    r = subprocess.run([sys.executable, script, *dirs, "--out", dest], capture_output=True, text=True)
-    if r.returncode != 0:
-        fail(f"{study}: scale.py failed: {r.stderr.strip()}")
-    with open(os.path.join(dest, "scale.md")) as f:
-        out = [f.read().strip()]
-    cmds = [c for c in (command_of(d) for d in dirs) if c]
-    if cmds:
-        out = ["Made by:", "", "```", *cmds, "```", ""] + out
-    if os.path.exists(os.path.join(dest, "scale.png")):
-        out.append("\n![scale.png](results/scale/scale.png)")
+    out = []
+    for d in dirs:
+        name = os.path.basename(d)
+        dest = os.path.join(outdir, "results", "scale", name)
+        os.makedirs(dest, exist_ok=True)
+        r = subprocess.run([sys.executable, script, d, "--out", dest], capture_output=True, text=True)
+        if r.returncode != 0:
+            fail(f"{d}: scale.py failed: {r.stderr.strip()}")
+        title = name
+        if os.path.exists(os.path.join(d, "title.txt")):
+            with open(os.path.join(d, "title.txt")) as f:
+                title = f.read().strip()
+        out += [f"### {title}", ""]
+        cmd = command_of(d)
+        if cmd:
+            out += ["Made by:", "", "```", cmd, "```", ""]
+        with open(os.path.join(dest, "scale.md")) as f:
+            out.append(f.read().strip())
+        if os.path.exists(os.path.join(dest, "scale.png")):
+            out.append(f"\n![scale.png](results/scale/{name}/scale.png)")
+        out.append("")
     return out
 
 

@@ -163,6 +163,39 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     EXPECT_NE(out.find("| bench_tiny | nearest_frontier | "), std::string::npos) << out;
     EXPECT_NE(out.find("| yawing at 1.2 rad/s or more | speed meanwhile (m/s) |"), std::string::npos) << out;
     EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+    // results.py: the study as Table I and as a scale study, into a document outside the
+    // repository (its figures beside it), titled by title.txt, ending with the negative results.
+    const std::filesystem::path studies = root() + "/studies", doc = root() + "/doc/RESULTS.md";
+    std::filesystem::create_directories(studies / "scale");
+    std::filesystem::create_directories(doc.parent_path());
+    std::filesystem::create_directory_symlink(root() + "/full", studies / "table1");
+    std::filesystem::create_directory_symlink(root() + "/full", studies / "scale" / "tiny");
+    std::ofstream(root() + "/full/title.txt") << "The tiny study\n";
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "results.py", studies.string(), "--out", doc.string(), "--note",
+                   "test conditions"},
+                  &out),
+              0)
+        << out;
+    std::string text;
+    std::ifstream df(doc);
+    std::getline(df, text, '\0');
+    EXPECT_NE(text.find("Conditions: test conditions"), std::string::npos) << text;
+    EXPECT_NE(text.find("## The tiny study"), std::string::npos) << text;
+    EXPECT_NE(text.find("### The tiny study"), std::string::npos) << text;  // the scale table's heading
+    EXPECT_NE(text.find("| bench_tiny | "), std::string::npos) << text;
+    EXPECT_NE(text.find("| with the outputs (MB) |"), std::string::npos) << text;
+    EXPECT_NE(text.rfind("## Negative results"), std::string::npos) << text;
+    EXPECT_GT(text.rfind("## Negative results"), text.find("## The tiny study"));
+    EXPECT_TRUE(std::filesystem::exists(doc.parent_path() / "results" / "scale" / "tiny" / "scale.md"));
+    std::filesystem::remove(root() + "/full/title.txt");
+    // A studies folder without any study is an error that names it, and writes nothing.
+    std::filesystem::create_directories(root() + "/empty_studies");
+    EXPECT_EQ(
+        run({"/usr/bin/python3", analysis + "results.py", root() + "/empty_studies", "--out", root() + "/doc/EMPTY.md"},
+            &out),
+        2);
+    EXPECT_NE(out.find("empty_studies"), std::string::npos) << out;
+    EXPECT_FALSE(std::filesystem::exists(root() + "/doc/EMPTY.md"));
 }
 
 TEST_F(BenchmarkE2E, ShardsMergeToTheSameRuns)
