@@ -7,13 +7,12 @@
 #include "ompl_scope/sim/ExplorationSetup.h"
 #include "ompl_scope/util/AtomicFile.h"
 #include "ompl_scope/util/Error.h"
+#include "ompl_scope/util/PeakMemory.h"
 #include "ompl_scope/world/Observability.h"
 
 #include <ompl/tools/benchmark/Benchmark.h>
 #include <ompl/util/Console.h>
 #include <ompl/util/RandomNumbers.h>
-
-#include <sys/resource.h>
 
 #include <cmath>
 #include <filesystem>
@@ -194,9 +193,7 @@ namespace ompl_scope
                     writeExtras(job.dir, ep->lastResult(), setup.simulator());
                     // peak_rss_mb ends with the exploration; this one includes writing the outputs
                     // (map, replay, skeleton) and, for the oracle, its observability analysis.
-                    rusage ru{};
-                    getrusage(RUSAGE_SELF, &ru);
-                    run["process_peak_rss_mb REAL"] = num(ru.ru_maxrss / 1024.0);
+                    run["process_peak_rss_mb REAL"] = num(peakRssMb());
                 });
 
             ompl::tools::Benchmark::Request req;

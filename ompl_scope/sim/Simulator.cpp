@@ -3,11 +3,10 @@
 #include "ompl_scope/planners/GoalHistory.h"
 #include "ompl_scope/sim/Flight.h"
 #include "ompl_scope/sim/TrajectoryStage.h"
+#include "ompl_scope/util/PeakMemory.h"
 
 #include <ompl/base/PlannerTerminationCondition.h>
 #include <ompl/base/SpaceInformation.h>
-
-#include <sys/resource.h>
 
 #include <chrono>
 #include <cmath>
@@ -23,12 +22,6 @@ namespace ompl_scope
         double msSince(Clock::time_point t0)
         {
             return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-        }
-        double peakRssMb()
-        {
-            rusage ru{};
-            getrusage(RUSAGE_SELF, &ru);
-            return ru.ru_maxrss / 1024.0;
         }
         void appendUpdate(MapUpdate &acc, const MapUpdate &u)
         {
