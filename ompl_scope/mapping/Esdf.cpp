@@ -1,168 +1,19 @@
 #include "ompl_scope/mapping/Esdf.h"
 
-#include <dynamicEDT3D/dynamicEDT3D.h>
+#include "ompl_scope/mapping/EsdfGrid.h"
 
 #include <algorithm>
+#include <stdexcept>
 #include <cmath>
 #include <vector>
 
 namespace ompl_scope
 {
-    /** DynamicEDT3D whose grid can be moved onto a larger box without losing its state, and whose
-        columns (the z runs of one x, y) far from every free cell all point to one shared column of
-        settled obstacles. */
-    class EsdfGrid : public DynamicEDT3D
+    Esdf::Esdf(const ExplorationMap &map, double maxDist, double hysteresis)
+      : map_(map), maxDist_(maxDist), hysteresis_(hysteresis)
     {
-    public:
-        explicit EsdfGrid(int maxDistSquared) : DynamicEDT3D(maxDistSquared) {}
-
-        ~EsdfGrid()
-        {
-            // The base class deletes every column; the shared one is deleted here, once.
-            for (int x = 0; data && x < sizeX; ++x)
-                for (int y = 0; y < sizeY; ++y)
-                    if (data[x][y] == settled_)
-                    {
-                        data[x][y] = nullptr;
-                        gridMap[x][y] = nullptr;
-                    }
-            delete[] settled_;
-            delete[] settledMap_;
-        }
-
-        /** True when column x, y has its own cells (it is near a cell that has been free). */
-        bool materialised(int x, int y) const { return data[x][y] != settled_; }
-
-        /** Gives column x, y its own cells, settled obstacles (each its own obstacle). */
-        void materialise(int x, int y)
-        {
-            if (materialised(x, y))
-                return;
-            data[x][y] = new dataCell[sizeZ];
-            gridMap[x][y] = new bool[sizeZ];
-            for (int z = 0; z < sizeZ; ++z)
-            {
-                data[x][y][z] = settledCell(x, y, z);
-                gridMap[x][y][z] = true;
-            }
-        }
-
-        /** Re-allocates the grid as n cells with the old grid's cell 0 at off (>= 0), moving the
-            old own columns over one at a time (freed as they go); every other column is shared. */
-        void regrid(const Cell &n, const Cell &off)
-        {
-            dataCell *oldSettled = settled_;
-            bool *oldSettledMap = settledMap_;
-            makeShared(n.z());
-            dataCell ***nd = new dataCell **[n.x()];
-            bool ***ng = new bool **[n.x()];
-            for (int x = 0; x < n.x(); ++x)
-            {
-                nd[x] = new dataCell *[n.y()];
-                ng[x] = new bool *[n.y()];
-                const int xo = x - off.x();
-                const bool oldX = data && xo >= 0 && xo < sizeX;
-                for (int y = 0; y < n.y(); ++y)
-                {
-                    nd[x][y] = settled_;
-                    ng[x][y] = settledMap_;
-                    const int yo = y - off.y();
-                    if (!oldX || yo < 0 || yo >= sizeY || data[xo][yo] == oldSettled)
-                        continue;
-                    nd[x][y] = new dataCell[n.z()];
-                    ng[x][y] = new bool[n.z()];
-                    for (int z = 0; z < n.z(); ++z)
-                    {
-                        nd[x][y][z] = settledCell(x, y, z);
-                        ng[x][y][z] = true;
-                    }
-                    for (int zo = 0; zo < sizeZ; ++zo)
-                    {
-                        dataCell c = data[xo][yo][zo];
-                        if (c.obstX != invalidObstData)
-                        {
-                            c.obstX += off.x();
-                            c.obstY += off.y();
-                            c.obstZ += off.z();
-                        }
-                        nd[x][y][zo + off.z()] = c;
-                        ng[x][y][zo + off.z()] = gridMap[xo][yo][zo];
-                    }
-                    delete[] data[xo][yo];
-                    delete[] gridMap[xo][yo];
-                }
-                if (oldX)
-                {
-                    delete[] data[xo];
-                    delete[] gridMap[xo];
-                }
-            }
-            delete[] data;
-            delete[] gridMap;
-            delete[] oldSettled;
-            delete[] oldSettledMap;
-            data = nd;
-            gridMap = ng;
-            sizeX = n.x();
-            sizeY = n.y();
-            sizeZ = n.z();
-            sizeXm1 = sizeX - 1;
-            sizeYm1 = sizeY - 1;
-            sizeZm1 = sizeZ - 1;
-        }
-
-        /** After initializeMap: shares every column with no free cell in its 3 x 3 neighbourhood. */
-        void compact()
-        {
-            makeShared(sizeZ);
-            std::vector<char> freeCol((std::size_t)sizeX * sizeY, 0);
-            for (int x = 0; x < sizeX; ++x)
-                for (int y = 0; y < sizeY; ++y)
-                    for (int z = 0; z < sizeZ && !freeCol[x * sizeY + y]; ++z)
-                        freeCol[x * sizeY + y] = !gridMap[x][y][z];
-            for (int x = 0; x < sizeX; ++x)
-                for (int y = 0; y < sizeY; ++y)
-                {
-                    bool near = false;
-                    for (int i = std::max(0, x - 1); i <= std::min(sizeXm1, x + 1); ++i)
-                        for (int j = std::max(0, y - 1); j <= std::min(sizeYm1, y + 1); ++j)
-                            near = near || freeCol[i * sizeY + j];
-                    if (near)
-                        continue;
-                    delete[] data[x][y];
-                    delete[] gridMap[x][y];
-                    data[x][y] = settled_;
-                    gridMap[x][y] = settledMap_;
-                }
-        }
-
-    private:
-        // The state initializeMap gives an obstacle with no free neighbour. In the shared column
-        // the obstacle reference is not the cell's own, which DynamicEDT3D never reads there: its
-        // cells have no free neighbour, so they are never queued, and propagation from a
-        // neighbour finds distance 0 and writes the cell back unchanged.
-        static dataCell settledCell(int x, int y, int z)
-        {
-            return dataCell{0.0f, x, y, z, 0, (char)fwProcessed, false};
-        }
-
-        void makeShared(int nz)
-        {
-            settled_ = new dataCell[nz];
-            settledMap_ = new bool[nz];
-            for (int z = 0; z < nz; ++z)
-            {
-                settled_[z] = settledCell(-1, -1, z);
-                settledMap_[z] = true;
-            }
-        }
-
-        dataCell *settled_{nullptr};
-        bool *settledMap_{nullptr};
-    };
-
-    Esdf::Esdf(const ExplorationMap &map, double maxDist) : map_(map), maxDist_(maxDist)
-    {
+        if (!(maxDist > 0.0) || !(hysteresis >= 0.0))
+            throw std::invalid_argument("Esdf: maxDist must be > 0 and hysteresis >= 0");
         reset();
     }
 
@@ -173,7 +24,7 @@ namespace ompl_scope
         const GridGeometry &g = map_.geometry();
         const int cells = (int)std::ceil(maxDist_ / g.res) + 1;
         edt_ = std::make_unique<EsdfGrid>(cells * cells);
-        box_ = grid_ = changed_ = CellBox();
+        box_ = grid_ = changed_ = live_ = CellBox();
         CellBox free;
         for (std::size_t i = 0; i < map_.data().size(); ++i)
             if (map_.state(i) == Voxel::Free)
@@ -199,13 +50,64 @@ namespace ompl_scope
         edt_->initializeMap(n.x(), n.y(), n.z(), grid);
         edt_->update(true);
         edt_->compact();
+        live_ = CellBox{Cell::Zero(), n - Cell::Ones()};
     }
 
     void Esdf::grow(const CellBox &need)
     {
         const CellBox old = grid_;
         fit(need);
-        edt_->regrid(grid_.max - grid_.min + Cell::Ones(), old.empty() ? Cell::Zero() : Cell(old.min - grid_.min));
+        const Cell off = old.empty() ? Cell::Zero() : Cell(old.min - grid_.min);
+        edt_->regrid(grid_.max - grid_.min + Cell::Ones(), off);
+        // New columns are shared: every live column is still inside the shifted window.
+        const Cell n = grid_.max - grid_.min + Cell::Ones();
+        live_ = old.empty() ? CellBox{Cell::Zero(), n - Cell::Ones()} : CellBox{live_.min + off, live_.max + off};
+        live_.min.z() = 0;
+        live_.max.z() = n.z() - 1;
+    }
+
+    void Esdf::keepLive(const CellBox &changes)
+    {
+        const GridGeometry &g = map_.geometry();
+        const Cell n = grid_.max - grid_.min + Cell::Ones();
+        const CellBox local{Cell::Zero(), n - Cell::Ones()};
+        auto clip = [&](CellBox b)
+        {
+            b.min = b.min.cwiseMax(local.min);
+            b.max = b.max.cwiseMin(local.max);
+            b.min.z() = 0;
+            b.max.z() = n.z() - 1;
+            return b;
+        };
+        // What DynamicEDT3D may touch for these changes: raise and lower waves within twice the
+        // saturation distance, and the obstacle references of the cells they inspect.
+        const int m = (int)std::ceil(maxDist_ / g.res) + 1;
+        const int reach = 2 * m + 5;
+        const CellBox need = clip(CellBox{changes.min - grid_.min, changes.max - grid_.min}.inflated(Cell(reach, reach, 0)));
+        if (need.empty())
+            return;
+        // The window moves when the need leaves it and shrinks when it is 3 steps wider than the
+        // need, so that a step of h cells is taken at most once per h cells of motion.
+        const int h = (int)std::ceil(hysteresis_ / g.res);
+        const CellBox loose = clip(need.inflated(Cell(3 * h, 3 * h, 0)));
+        auto inside = [](const CellBox &a, const CellBox &b) { return b.contains(a.min) && b.contains(a.max); };
+        if (inside(need, live_) && inside(live_, loose))
+            return;
+        const CellBox next = clip(need.inflated(Cell(h, h, 0)));
+        for (int x = live_.min.x(); x <= live_.max.x(); ++x)
+            for (int y = live_.min.y(); y <= live_.max.y(); ++y)
+                if (!next.contains(Cell(x, y, 0)))
+                    edt_->pack(x, y);
+        for (int x = next.min.x(); x <= next.max.x(); ++x)
+            for (int y = next.min.y(); y <= next.max.y(); ++y)
+                if (!live_.contains(Cell(x, y, 0)))
+                    edt_->unpack(x, y);
+        live_ = next;
+    }
+
+    Eigen::Vector2i Esdf::columnCounts() const
+    {
+        return grid_.empty() ? Eigen::Vector2i(0, 0) : edt_->columnCounts();
     }
 
     void Esdf::fit(const CellBox &need)
@@ -235,6 +137,8 @@ namespace ompl_scope
                 freed.extend(g.cellOfIndex(i));
         if (!freed.empty())
             grow(freed);
+        if (!grid_.empty() && !update.box.empty())
+            keepLive(update.box);
         // Columns next to a free cell get their own cells before any cell changes.
         for (std::size_t i : update.changed)
         {
@@ -253,7 +157,7 @@ namespace ompl_scope
             if (!grid_.contains(c))
                 continue;
             const Cell l = c - grid_.min;
-            if (!edt_->materialised(l.x(), l.y()))
+            if (!edt_->live(l.x(), l.y()))
                 continue;
             if (map_.state(i) == Voxel::Free)
                 edt_->clearCell(l.x(), l.y(), l.z());
@@ -271,7 +175,7 @@ namespace ompl_scope
         if (!grid_.contains(c))
             return 0.0;
         const Cell l = c - grid_.min;
-        const float d = edt_->getDistance(l.x(), l.y(), l.z());
+        const float d = edt_->distanceOf(l.x(), l.y(), l.z());
         if (d < 0)
             return 0.0;
         return std::min<double>(d * map_.geometry().res, maxDist_);

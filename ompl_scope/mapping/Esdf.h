@@ -24,12 +24,20 @@ namespace ompl_scope
         the map) and the cells are moved column by column into the new grid (obstacle references
         shifted; new cells are settled obstacles, as they are in the whole-map field), so the
         field's history and its distances are unchanged and the transient cost is one column
-        slab. */
+        slab.
+
+        Memory follows where the map changes, too: a column farther than the reach of
+        DynamicEDT3D's waves from every cell an update changes (twice the saturation distance,
+        plus the obstacle references the waves read) is packed at 4 bytes a cell instead of 25,
+        losslessly, and unpacked before a change comes within that reach. The window of live
+        columns moves with the changes, with a hysteresis so that it moves in steps. The distances
+        are the same, bit for bit, as a fully live field's. */
     class Esdf
     {
     public:
-        /** \brief Field over map's grid, saturating at maxDist metres. */
-        Esdf(const ExplorationMap &map, double maxDist = 2.0);
+        /** \brief Field over map's grid, saturating at maxDist metres; the window of live columns
+            moves in steps of at least hysteresis metres. */
+        Esdf(const ExplorationMap &map, double maxDist = 2.0, double hysteresis = 2.0);
         ~Esdf();
         /** \brief Back to the map's current state (distance 0 everywhere when nothing is free). */
         void reset();
@@ -46,18 +54,24 @@ namespace ompl_scope
         /** \brief Cells the field is stored for (the free cells' box with slack and its shell;
             empty while nothing is free). */
         const CellBox &storedBox() const { return grid_; }
+        /** \brief Numbers of live and of packed columns (the rest are shared); O(columns). */
+        Eigen::Vector2i columnCounts() const;
 
     private:
         /** Grows box_ to hold need (with slack) and moves the field onto the new grid_. */
         void grow(const CellBox &need);
         /** Sets box_ to hold need (with slack on the sides it grows) and grid_ to match. */
         void fit(const CellBox &need);
+        /** Packs the live columns out of reach of changes and unpacks those within it. */
+        void keepLive(const CellBox &changes);
 
         const ExplorationMap &map_;
         double maxDist_;
+        double hysteresis_;
         std::unique_ptr<EsdfGrid> edt_;
         CellBox box_;   // holds every cell that has been free since reset()
         CellBox grid_;  // box_ inflated by one cell, clipped to the map: the stored cells
         CellBox changed_;
+        CellBox live_;  // grid-local: every live column is inside, every packed one outside
     };
 }  // namespace ompl_scope

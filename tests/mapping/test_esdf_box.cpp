@@ -1,6 +1,7 @@
 /* Unit tests of mapping/Esdf's storage on the free cells' box: distances identical, cell for cell,
    to a DynamicEDT3D over the whole map fed the same updates, and changedBox() covering every
-   change, over random sequences of updates that free cells outside the box, occupy and forget. */
+   change, over random sequences of updates that free cells outside the box, occupy and forget,
+   while the columns away from the changes are packed and unpacked. */
 #include "ompl_scope/mapping/Esdf.h"
 
 #include <dynamicEDT3D/dynamicEDT3D.h>
@@ -89,6 +90,20 @@ namespace
         }
     }
 
+    // A few cells toggled between free and occupied near a cursor that walks through a map that is
+    // already mostly free: each change sends its waves the whole saturation distance out.
+    void pokeFrame(std::mt19937 &rng, ExplorationMap &m, Cell &cursor)
+    {
+        const Cell d = m.geometry().dims;
+        auto uni = [&](int lo, int hi) { return std::uniform_int_distribution<int>(lo, hi)(rng); };
+        cursor = (cursor + Cell(uni(-8, 8), uni(-8, 8), 0)).cwiseMax(Cell::Constant(2)).cwiseMin(d - Cell::Constant(3));
+        for (int k = 0; k < 3; ++k)
+        {
+            const Cell c = (cursor + Cell(uni(-2, 2), uni(-2, 2), uni(-2, 2))).cwiseMax(Cell::Zero()).cwiseMin(d - Cell::Ones());
+            m.set(c, m.state(c) == Voxel::Free ? Voxel::Occupied : Voxel::Free);
+        }
+    }
+
     std::vector<double> wholeDistances(const WholeField &f, const GridGeometry &g)
     {
         std::vector<double> d(g.dims.prod());
@@ -99,7 +114,8 @@ namespace
 
     // Drives frames through both fields; a preFrames > 0 starts the fields on a map that already
     // has free cells (reset() from the map's state).
-    void compareFields(unsigned seed, int preFrames, int frames, double maxDist)
+    void compareFields(unsigned seed, int preFrames, int frames, double maxDist, double hysteresis = 1.0,
+                       bool poke = false)
     {
         const GridGeometry g = GridGeometry::fromBox(Box3{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(16, 12, 2.5)}, 0.1);
         ExplorationMap m(g, g.bounds());
@@ -107,15 +123,23 @@ namespace
         Cell cursor = g.dims / 2;
         for (int f = 0; f < preFrames; ++f)
             randomFrame(rng, m, cursor);
+        if (poke)
+            for (int x = 5; x < g.dims.x() - 5; ++x)
+                for (int y = 5; y < g.dims.y() - 5; ++y)
+                    for (int z = 3; z < g.dims.z() - 3; ++z)
+                        m.set(Cell(x, y, z), Voxel::Free);
         m.commit();
-        Esdf esdf(m, maxDist);
+        Esdf esdf(m, maxDist, hysteresis);
         WholeField whole(m, maxDist);
         std::vector<double> before = wholeDistances(whole, g);
-        int grown = 0;
+        int grown = 0, packedFrames = 0, unpacked = 0, lastPacked = 0;
         CellBox stored = esdf.storedBox();
         for (int f = 0; f < frames; ++f)
         {
-            randomFrame(rng, m, cursor);
+            if (poke)
+                pokeFrame(rng, m, cursor);
+            else
+                randomFrame(rng, m, cursor);
             const MapUpdate &u = m.commit();
             esdf.update(u);
             whole.update(u);
@@ -136,9 +160,17 @@ namespace
                 ++grown;
             stored = esdf.storedBox();
             before = after;
+            const int packedNow = esdf.columnCounts()[1];
+            packedFrames += packedNow > 0;
+            unpacked += packedNow < lastPacked;
+            lastPacked = packedNow;
         }
+        // Columns were packed away from the changes and unpacked when the changes came back.
+        EXPECT_GE(packedFrames, frames / 4) << "seed " << seed;
+        EXPECT_GE(unpacked, 1) << "seed " << seed;
         // The sequence must have exercised growth, and the field stayed off unknown space early.
-        EXPECT_GE(grown, 2) << "seed " << seed;
+        if (!poke)
+            EXPECT_GE(grown, 2) << "seed " << seed;
     }
 }  // namespace
 
@@ -151,6 +183,16 @@ TEST(EsdfBox, IdenticalToTheWholeMapFieldFromAnUnknownMap)
 TEST(EsdfBox, IdenticalToTheWholeMapFieldFromAPartlyKnownMap)
 {
     compareFields(7, 3, 20, 2.0);
+}
+
+TEST(EsdfBox, IdenticalToTheWholeMapFieldWhenTheLiveWindowMovesEveryFrame)
+{
+    // No hysteresis: the window of live columns follows every update, and each update's waves
+    // run the whole saturation distance through free space.
+    for (unsigned seed = 11; seed <= 12; ++seed)
+        compareFields(seed, 0, 40, 1.0, 0.0, true);
+    compareFields(13, 0, 30, 0.5, 0.0, true);
+    compareFields(14, 4, 25, 1.0, 0.0);
 }
 
 TEST(EsdfBox, IdenticalOnSolidFreeBlocks)
