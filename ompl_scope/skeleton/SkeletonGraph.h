@@ -67,6 +67,18 @@ namespace ompl_scope
         std::vector<int> pathTo(int n) const;
     };
 
+    /** \brief Reusable state of SkeletonGraph::boundedSearch(): node marks stamped per search, so
+        that a search costs what it visits, not the graph's size. */
+    struct SearchScratch
+    {
+        /** \brief Tentative d_skel per node id, valid where stamp equals epoch. */
+        std::vector<double> dist;
+        /** \brief Search that last wrote each node's entry. */
+        std::vector<unsigned> stamp;
+        /** \brief Current search. */
+        unsigned epoch{0};
+    };
+
     /** \brief Nodes are ESDF local maxima over their 26 neighbours on the N-times downsampled grid,
         at least d_thr apart; edges join nodes within d_conn whose segment passes the collision test
         and whose direction makes more than theta_thr with the node's other edges. update(box)
@@ -113,6 +125,10 @@ namespace ompl_scope
 
         /** \brief Dijkstra from sources with initial offsets; stops beyond maxDist. */
         GraphSearch search(const std::vector<std::pair<int, double>> &sources, double maxDist = kInf) const;
+        /** \brief The nodes within maxDist of source along the graph, as (id, d_skel) sorted by id:
+            the distances search({{source, 0}}, maxDist) gives them, at the cost of the nodes it
+            visits (scratch carries the marks between calls). */
+        std::vector<std::pair<int, double>> boundedSearch(int source, double maxDist, SearchScratch &scratch) const;
         /** \brief h_skel: fewest edges from any source, BFS up to maxHops (-1 beyond or unreachable). */
         std::vector<int> hopsFrom(const std::vector<int> &sources, int maxHops = 1 << 30) const;
 

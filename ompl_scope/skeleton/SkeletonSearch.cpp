@@ -53,6 +53,56 @@ namespace ompl_scope
         return r;
     }
 
+    std::vector<std::pair<int, double>> SkeletonGraph::boundedSearch(int source, double maxDist,
+                                                                      SearchScratch &scratch) const
+    {
+        std::vector<std::pair<int, double>> out;
+        if (source < 0 || source >= (int)nodes_.size() || !nodes_[source].alive)
+            return out;
+        if (scratch.stamp.size() < nodes_.size())
+        {
+            scratch.dist.resize(nodes_.size(), kInf);
+            scratch.stamp.resize(nodes_.size(), 0);
+        }
+        if (++scratch.epoch == 0)  // wrapped: every old stamp could read as current
+        {
+            std::fill(scratch.stamp.begin(), scratch.stamp.end(), 0u);
+            scratch.epoch = 1;
+        }
+        const unsigned e = scratch.epoch;
+        auto distOf = [&](int v) { return scratch.stamp[v] == e ? scratch.dist[v] : kInf; };
+        using Item = std::pair<double, int>;
+        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+        scratch.dist[source] = 0.0;
+        scratch.stamp[source] = e;
+        out.emplace_back(source, 0.0);
+        open.emplace(0.0, source);
+        // The relaxations of search(), in the same order, so the distances are the same.
+        while (!open.empty())
+        {
+            const auto [d, u] = open.top();
+            open.pop();
+            if (d > distOf(u) || d > maxDist)
+                continue;
+            for (int v : nodes_[u].adj)
+            {
+                const double nd = d + (nodes_[v].position - nodes_[u].position).norm();
+                if (nd < distOf(v) && nd <= maxDist)
+                {
+                    if (scratch.stamp[v] != e)
+                        out.emplace_back(v, 0.0);
+                    scratch.dist[v] = nd;
+                    scratch.stamp[v] = e;
+                    open.emplace(nd, v);
+                }
+            }
+        }
+        for (auto &o : out)
+            o.second = scratch.dist[o.first];
+        std::sort(out.begin(), out.end());
+        return out;
+    }
+
     std::vector<int> SkeletonGraph::hopsFrom(const std::vector<int> &sources, int maxHops) const
     {
         std::vector<int> h(nodes_.size(), -1);

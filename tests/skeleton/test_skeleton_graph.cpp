@@ -207,3 +207,38 @@ TEST(SkeletonGraph, IncrementalMatchesRebuild)
             if (inc.nodes()[i].alive && inc.nodes()[j].alive)
                 EXPECT_GE((inc.nodes()[i].position - inc.nodes()[j].position).norm(), c.d_thr - 1e-9);
 }
+
+TEST(SkeletonGraph, BoundedSearchGivesTheBoundedDijkstrasDistances)
+{
+    // The T junction: from every node, the nodes within 3 m and their d_skel equal search()'s,
+    // with one scratch reused across all the searches.
+    Field f(100, 80, 16);
+    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
+    f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
+    f.compute();
+    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
+    SkeletonGraph g(
+        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    g.rebuild();
+    ASSERT_GE(g.numNodes(), 8u);
+    SearchScratch scratch;
+    int partial = 0;
+    for (int s = 0; s < (int)g.nodes().size(); ++s)
+    {
+        if (!g.nodes()[s].alive)
+        {
+            EXPECT_TRUE(g.boundedSearch(s, 3.0, scratch).empty());
+            continue;
+        }
+        const GraphSearch full = g.search({{s, 0.0}}, 3.0);
+        const auto near = g.boundedSearch(s, 3.0, scratch);
+        std::vector<std::pair<int, double>> expected;
+        for (int v = 0; v < (int)full.dist.size(); ++v)
+            if (full.dist[v] < SkeletonGraph::kInf)
+                expected.emplace_back(v, full.dist[v]);
+        EXPECT_EQ(near, expected) << "source " << s;
+        partial += expected.size() < g.numNodes();
+    }
+    // The bound cut the graph for some sources, so the test saw both kinds of node.
+    EXPECT_GT(partial, 0);
+}

@@ -170,14 +170,17 @@ namespace ompl_scope
             in.push_back(std::move(r));
         }
         probeCache_ = std::move(cache);
-        // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source).
-        std::map<int, GraphSearch> searches;
+        // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source,
+        // each costing the few nodes within D_prox, not the graph's size).
+        std::map<int, std::vector<std::pair<int, double>>> searches;
         auto dskel = [&](int a, int b)
         {
             auto it = searches.find(a);
             if (it == searches.end())
-                it = searches.emplace(a, graph_->search({{a, 0.0}}, reg_.D_prox)).first;
-            return it->second.dist[b];
+                it = searches.emplace(a, graph_->boundedSearch(a, reg_.D_prox, searchScratch_)).first;
+            const auto &near = it->second;
+            const auto at = std::lower_bound(near.begin(), near.end(), std::make_pair(b, -SkeletonGraph::kInf));
+            return at != near.end() && at->first == b ? at->second : SkeletonGraph::kInf;
         };
         regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
     }

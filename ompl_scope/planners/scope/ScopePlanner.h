@@ -277,6 +277,7 @@ namespace ompl_scope
         RegionResult regions_;
         std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> probeCache_;
         IntersectionCache pairCache_;
+        SearchScratch searchScratch_;  // marks of the region analysis's bounded searches
         int rspTarget_{-1};
         int rspRuns_{0};
         bool haveGoal_{false};
