@@ -81,6 +81,16 @@ namespace
         c.ridge_nodes = true;
         return c;
     }
+
+    // A corridor along x with a branch along +y from its middle.
+    Field tJunction()
+    {
+        Field f(100, 80, 16);
+        f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
+        f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
+        f.compute();
+        return f;
+    }
 }  // namespace
 
 TEST(SkeletonGraph, CorridorGivesAChain)
@@ -116,11 +126,7 @@ TEST(SkeletonGraph, CorridorGivesAChain)
 
 TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
 {
-    // A corridor along x with a branch along +y from its middle.
-    Field f(100, 80, 16);
-    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
-    f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
-    f.compute();
+    const Field f = tJunction();
     FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
     SkeletonGraph g(
         src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
@@ -212,10 +218,7 @@ TEST(SkeletonGraph, BoundedSearchGivesTheBoundedDijkstrasDistances)
 {
     // The T junction: from every node, the nodes within 3 m and their d_skel equal search()'s,
     // with one scratch reused across all the searches.
-    Field f(100, 80, 16);
-    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
-    f.carve(Cell(45, 10, 3), Cell(54, 69, 12));
-    f.compute();
+    const Field f = tJunction();
     FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
     SkeletonGraph g(
         src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
