@@ -83,7 +83,9 @@ namespace ompl_scope
         // saturation distance, and the obstacle references of the cells they inspect.
         const int m = (int)std::ceil(maxDist_ / g.res) + 1;
         const int reach = 2 * m + 5;
-        const CellBox need = clip(CellBox{changes.min - grid_.min, changes.max - grid_.min}.inflated(Cell(reach, reach, 0)));
+        CellBox around = changes;
+        around.extend(focus_.clipped(g));
+        const CellBox need = clip(CellBox{around.min - grid_.min, around.max - grid_.min}.inflated(Cell(reach, reach, 0)));
         if (need.empty())
             return;
         // The window moves when the need leaves it and shrinks when it is 3 steps wider than the

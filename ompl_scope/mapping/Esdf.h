@@ -41,6 +41,10 @@ namespace ompl_scope
         ~Esdf();
         /** \brief Back to the map's current state (distance 0 everywhere when nothing is free). */
         void reset();
+        /** \brief The box the next updates are expected to change (the sensor's reach around the
+            vehicle, say): the window of live columns covers it, so that turning on the spot packs
+            and unpacks nothing. A hint only: changes outside it are handled all the same. */
+        void setFocus(const CellBox &cells) { focus_ = cells; }
         /** \brief Applies the cells of update and re-propagates distances. */
         void update(const MapUpdate &update);
         /** \brief Distance at cell c (0 outside the grid). */
@@ -72,6 +76,7 @@ namespace ompl_scope
         CellBox box_;   // holds every cell that has been free since reset()
         CellBox grid_;  // box_ inflated by one cell, clipped to the map: the stored cells
         CellBox changed_;
+        CellBox focus_;
         CellBox live_;  // grid-local: every live column is inside, every packed one outside
     };
 }  // namespace ompl_scope

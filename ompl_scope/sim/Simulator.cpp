@@ -180,7 +180,11 @@ namespace ompl_scope
         const MapUpdate &upd = map_->integrate(frame);
         mirror_->apply(upd);
         if (esdf_ && planner.needsEsdf())
+        {
+            const Eigen::Vector3d r = Eigen::Vector3d::Constant(problem_.sensor.range);
+            esdf_->setFocus(CellBox{map_->geometry().cellOf(s.p - r), map_->geometry().cellOf(s.p + r)});
             esdf_->update(upd);
+        }
         st.mappingMs = msSince(tMap);
         const auto tFront = Clock::now();
         frontier_->update(upd);

@@ -68,6 +68,7 @@ namespace ompl_scope
         spacingNext_.clear();
         removedIds_.clear();
         addedIds_.clear();
+        touched_.clear();
         alive_ = 0;
     }
 
@@ -164,11 +165,14 @@ namespace ompl_scope
             spacingHead_[sb] = id;
         ++alive_;
         addedIds_.push_back(id);
+        touched_.push_back(p);
         return id;
     }
 
     void SkeletonGraph::removeEdge(int a, int b)
     {
+        touched_.push_back(nodes_[a].position);
+        touched_.push_back(nodes_[b].position);
         auto &A = nodes_[a].adj, &B = nodes_[b].adj;
         A.erase(std::remove(A.begin(), A.end(), b), A.end());
         B.erase(std::remove(B.begin(), B.end(), a), B.end());
@@ -193,6 +197,7 @@ namespace ompl_scope
         spacingNext_[id] = -1;
         n.alive = false;
         --alive_;
+        touched_.push_back(n.position);
         removedIds_.push_back(id);
         freeIds_.push_back(id);
     }
@@ -250,6 +255,8 @@ namespace ompl_scope
             if (!free_(p, nodes_[j].position))
                 continue;
             nodes_[id].adj.push_back(j);
+            touched_.push_back(p);
+            touched_.push_back(nodes_[j].position);
             nodes_[j].adj.push_back(id);
             if (ignoreAngle)
                 return;
@@ -267,6 +274,7 @@ namespace ompl_scope
     {
         removedIds_.clear();
         addedIds_.clear();
+        touched_.clear();
         if (box.empty())
             return;
         const int n = config_.downsample;

@@ -118,6 +118,10 @@ namespace ompl_scope
         const std::vector<int> &removed() const { return removedIds_; }
         /** \brief See removed(). */
         const std::vector<int> &added() const { return addedIds_; }
+        /** \brief Where the last update() changed the graph: the positions of the nodes added
+            or removed and of both ends of every edge added or removed. A path that avoids all of
+            them is unchanged. */
+        const std::vector<Eigen::Vector3d> &touched() const { return touched_; }
         /** \brief Live node ids within radius r of p, nearest first. */
         std::vector<int> within(const Eigen::Vector3d &p, double r) const;
         /** \brief Component label per node id (-1 for dead nodes). */
@@ -161,6 +165,7 @@ namespace ompl_scope
         Eigen::Vector3i spacingDims_;
         std::vector<int> spacingHead_, spacingNext_;
         std::vector<int> removedIds_, addedIds_, freeIds_;
+        std::vector<Eigen::Vector3d> touched_;
         std::size_t nextStamp_{1};
         std::size_t alive_{0};
     };

@@ -195,6 +195,40 @@ TEST(EsdfBox, IdenticalToTheWholeMapFieldWhenTheLiveWindowMovesEveryFrame)
     compareFields(14, 4, 25, 1.0, 0.0);
 }
 
+TEST(EsdfBox, AFocusHoldsTheLiveWindowWhileTheChangesSwingInsideIt)
+{
+    // A sensor turning on the spot: its changes swing from one side of the focus to the other;
+    // the live window covers the focus, so no column is packed or unpacked after the first frame.
+    const GridGeometry g = GridGeometry::fromBox(Box3{Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(24, 24, 2.5)}, 0.1);
+    ExplorationMap m(g, g.bounds());
+    for (int x = 5; x < g.dims.x() - 5; ++x)
+        for (int y = 5; y < g.dims.y() - 5; ++y)
+            for (int z = 3; z < g.dims.z() - 3; ++z)
+                m.set(Cell(x, y, z), Voxel::Free);
+    m.commit();
+    Esdf esdf(m, 1.0);
+    WholeField whole(m, 1.0);
+    esdf.setFocus(CellBox{Cell(70, 70, 0), Cell(110, 110, 24)});
+    std::mt19937 rng(5);
+    Eigen::Vector2i counts(-1, -1);
+    for (int f = 0; f < 12; ++f)
+    {
+        Cell cursor(f % 2 ? 74 : 106, f % 3 ? 76 : 104, 12);
+        pokeFrame(rng, m, cursor);
+        const MapUpdate &u = m.commit();
+        esdf.update(u);
+        whole.update(u);
+        int mismatches = 0;
+        for (std::size_t i = 0; i < g.size(); ++i)
+            mismatches += esdf.distance(g.cellOfIndex(i)) != whole.distance(g.cellOfIndex(i));
+        EXPECT_EQ(mismatches, 0) << "frame " << f;
+        if (f > 0)
+            EXPECT_EQ(esdf.columnCounts(), counts) << "frame " << f;
+        counts = esdf.columnCounts();
+    }
+    EXPECT_GT(counts[1], 0);  // the far columns are packed
+}
+
 TEST(EsdfBox, IdenticalOnSolidFreeBlocks)
 {
     // Block faces: the nearest obstacle of a face cell is the unknown cell just outside it.

@@ -245,3 +245,47 @@ TEST(SkeletonGraph, BoundedSearchGivesTheBoundedDijkstrasDistances)
     // The bound cut the graph for some sources, so the test saw both kinds of node.
     EXPECT_GT(partial, 0);
 }
+
+TEST(SkeletonGraph, SearchesAwayFromTheTouchedPositionsStandAfterAnUpdate)
+{
+    // Room A, then a corridor and room B revealed: every bounded search whose source has no
+    // touched() position within its bound gives the same nodes and distances after the update.
+    Field f(120, 80, 16);
+    f.carve(Cell(10, 10, 3), Cell(49, 29, 12));
+    f.carve(Cell(20, 30, 3), Cell(27, 69, 12));
+    f.compute();
+    FunctionDistanceSource src(f.g, [&](const Cell &q) { return f.dist[f.g.index(q)]; });
+    SkeletonGraph g(
+        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    g.rebuild();
+    const double bound = 1.5;
+    SearchScratch scratch;
+    std::vector<std::vector<std::pair<int, double>>> before(g.nodes().size());
+    for (int s = 0; s < (int)g.nodes().size(); ++s)
+        before[s] = g.boundedSearch(s, bound, scratch);
+    f.carve(Cell(50, 17, 3), Cell(79, 24, 12));
+    f.carve(Cell(80, 10, 3), Cell(109, 49, 12));
+    f.compute();
+    g.update(CellBox{Cell(50, 10, 3), Cell(109, 49, 12)}.inflated(Cell::Constant(21)).clipped(f.g));
+    ASSERT_FALSE(g.touched().empty());
+    int kept = 0, changed = 0;
+    for (int s = 0; s < (int)before.size(); ++s)
+    {
+        if (!g.nodes()[s].alive)
+            continue;
+        bool near = false;
+        for (const Eigen::Vector3d &t : g.touched())
+            near = near || (t - g.nodes()[s].position).norm() <= bound;
+        const auto after = g.boundedSearch(s, bound, scratch);
+        if (near)
+            changed += after != before[s];
+        else
+        {
+            EXPECT_EQ(after, before[s]) << "source " << s;
+            ++kept;
+        }
+    }
+    // Both kinds occurred: sources far from the change, and searches the change did alter.
+    EXPECT_GT(kept, 0);
+    EXPECT_GT(changed, 0);
+}

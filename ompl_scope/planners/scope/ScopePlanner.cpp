@@ -75,6 +75,7 @@ namespace ompl_scope
         regions_ = RegionResult();
         probeCache_.clear();
         pairCache_.clear();
+        dskelCache_.clear();
         rspTarget_ = -1;
         rspRuns_ = 0;
         haveGoal_ = false;
@@ -139,6 +140,7 @@ namespace ompl_scope
             c);
         assign_ = std::make_unique<FrontierAssignment>(ctx.map, assignRange_);
         probeCache_.clear();
+        dskelCache_.clear();
     }
 
     void ScopePlanner::updateRegions(const PlanningContext &ctx, const std::vector<int> &activated)
@@ -171,18 +173,49 @@ namespace ompl_scope
         }
         probeCache_ = std::move(cache);
         // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source,
-        // each costing the few nodes within D_prox, not the graph's size).
-        std::map<int, std::vector<std::pair<int, double>>> searches;
+        // each costing the few nodes within D_prox, not the graph's size), kept while the graph
+        // within D_prox of the source stands (forgetSearchesNear).
         auto dskel = [&](int a, int b)
         {
-            auto it = searches.find(a);
-            if (it == searches.end())
-                it = searches.emplace(a, graph_->boundedSearch(a, reg_.D_prox, searchScratch_)).first;
-            const auto &near = it->second;
+            auto it = dskelCache_.find(a);
+            if (it == dskelCache_.end())
+                it = dskelCache_
+                         .emplace(a, std::make_pair(graph_->nodes()[a].position,
+                                                    graph_->boundedSearch(a, reg_.D_prox, searchScratch_)))
+                         .first;
+            const auto &near = it->second.second;
             const auto at = std::lower_bound(near.begin(), near.end(), std::make_pair(b, -SkeletonGraph::kInf));
             return at != near.end() && at->first == b ? at->second : SkeletonGraph::kInf;
         };
         regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
+    }
+
+    void ScopePlanner::forgetSearchesNear(const std::vector<Eigen::Vector3d> &touched)
+    {
+        // A path no longer than D_prox stays within D_prox of its source: a search whose ball
+        // holds no change is still exact.
+        if (touched.empty())
+            return;
+        Eigen::Vector3d lo = touched.front(), hi = touched.front();
+        for (const Eigen::Vector3d &t : touched)
+        {
+            lo = lo.cwiseMin(t);
+            hi = hi.cwiseMax(t);
+        }
+        const double r = reg_.D_prox + 1e-6, r2 = r * r;
+        for (auto it = dskelCache_.begin(); it != dskelCache_.end();)
+        {
+            const Eigen::Vector3d &p = it->second.first;
+            bool hit = false;
+            if ((p.array() >= lo.array() - r).all() && (p.array() <= hi.array() + r).all())
+                for (const Eigen::Vector3d &t : touched)
+                    if ((t - p).squaredNorm() <= r2)
+                    {
+                        hit = true;
+                        break;
+                    }
+            it = hit ? dskelCache_.erase(it) : std::next(it);
+        }
     }
 
     PlanResult ScopePlanner::plan(const PlanningContext &ctx)
@@ -204,7 +237,10 @@ namespace ompl_scope
                 const int r = (int)std::ceil(ctx.problem.vehicle.radius / g.res) + 1;
                 graph_->update(ctx.changes.box.inflated(Cell::Constant(m)).clipped(g),
                                ctx.changes.box.inflated(Cell::Constant(r)).clipped(g));
+                forgetSearchesNear(graph_->touched());
             }
+            if (sk_.gvd)
+                dskelCache_.clear();
         }
         {
             ScopedStage st(ctx.timer, "assign");

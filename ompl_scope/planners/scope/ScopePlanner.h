@@ -230,6 +230,8 @@ namespace ompl_scope
         };
         void ensureGraph(const PlanningContext &ctx);
         void updateRegions(const PlanningContext &ctx, const std::vector<int> &activated);
+        /** Drops the cached bounded searches whose source is within D_prox of a graph change. */
+        void forgetSearchesNear(const std::vector<Eigen::Vector3d> &touched);
         // refine false: the most gain only (enough to know whether the node has a target).
         bool bestViewpoint(const PlanningContext &ctx, int node, Candidate &c, bool refine = true) const;
         std::vector<Eigen::Vector3d> nodePath(const GraphSearch &gs, int node) const;
@@ -278,6 +280,8 @@ namespace ompl_scope
         std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> probeCache_;
         IntersectionCache pairCache_;
         SearchScratch searchScratch_;  // marks of the region analysis's bounded searches
+        // Bounded searches by source node: its position and the nodes within D_prox with d_skel.
+        std::map<int, std::pair<Eigen::Vector3d, std::vector<std::pair<int, double>>>> dskelCache_;
         int rspTarget_{-1};
         int rspRuns_{0};
         bool haveGoal_{false};
