@@ -104,6 +104,17 @@ namespace
         }
     }
 
+    // Feeds u to both fields; the number of cells where their distances differ.
+    int applyBoth(const MapUpdate &u, Esdf &esdf, WholeField &whole, const GridGeometry &g)
+    {
+        esdf.update(u);
+        whole.update(u);
+        int mismatches = 0;
+        for (std::size_t i = 0; i < g.size(); ++i)
+            mismatches += esdf.distance(g.cellOfIndex(i)) != whole.distance(g.cellOfIndex(i));
+        return mismatches;
+    }
+
     std::vector<double> wholeDistances(const WholeField &f, const GridGeometry &g)
     {
         std::vector<double> d(g.dims.prod());
@@ -216,11 +227,7 @@ TEST(EsdfBox, AFocusHoldsTheLiveWindowWhileTheChangesSwingInsideIt)
         Cell cursor(f % 2 ? 74 : 106, f % 3 ? 76 : 104, 12);
         pokeFrame(rng, m, cursor);
         const MapUpdate &u = m.commit();
-        esdf.update(u);
-        whole.update(u);
-        int mismatches = 0;
-        for (std::size_t i = 0; i < g.size(); ++i)
-            mismatches += esdf.distance(g.cellOfIndex(i)) != whole.distance(g.cellOfIndex(i));
+        const int mismatches = applyBoth(u, esdf, whole, g);
         EXPECT_EQ(mismatches, 0) << "frame " << f;
         if (f > 0)
             EXPECT_EQ(esdf.columnCounts(), counts) << "frame " << f;
@@ -245,11 +252,7 @@ TEST(EsdfBox, IdenticalOnSolidFreeBlocks)
                 for (int z = lo[b].z(); z <= hi[b].z(); ++z)
                     m.set(Cell(x, y, z), Voxel::Free);
         const MapUpdate &u = m.commit();
-        esdf.update(u);
-        whole.update(u);
-        int mismatches = 0;
-        for (std::size_t i = 0; i < g.size(); ++i)
-            mismatches += esdf.distance(g.cellOfIndex(i)) != whole.distance(g.cellOfIndex(i));
+        const int mismatches = applyBoth(u, esdf, whole, g);
         EXPECT_EQ(mismatches, 0) << "block " << b;
     }
     EXPECT_NEAR(esdf.distance(Cell(50, 42, 10)), 0.1, 1e-6);
