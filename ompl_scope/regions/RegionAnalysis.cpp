@@ -102,32 +102,50 @@ namespace ompl_scope
         IntersectionCache next;
         std::vector<std::vector<std::pair<int, int>>> inter(n);  // (j, C_ij), C_ij > 0
         UnionFind uf(n);
+        // Sweep along x over the boxes sorted by their lower x: the overlapping pairs at the cost
+        // of the overlaps, then taken in (i, j) order, as a double loop would take them.
+        std::vector<int> order(n);
         for (int i = 0; i < n; ++i)
-            for (int j = i + 1; j < n; ++j)
+            order[i] = i;
+        std::sort(order.begin(), order.end(),
+                  [&](int a, int b) { return box[a].x() < box[b].x() || (box[a].x() == box[b].x() && a < b); });
+        std::vector<std::pair<int, int>> pairs;
+        for (int p = 0; p < n; ++p)
+        {
+            const int i = order[p];
+            for (int q = p + 1; q < n; ++q)
             {
-                if (box[i].x() > box[j].z() || box[j].x() > box[i].z() || box[i].y() > box[j].w() ||
-                    box[j].y() > box[i].w())
+                const int j = order[q];
+                if (box[j].x() > box[i].z())
+                    break;
+                if (box[i].x() > box[j].z() || box[i].y() > box[j].w() || box[j].y() > box[i].w())
                     continue;
-                const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
-                const std::uint64_t key = ((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b;
-                int c = -1;
-                if (cache != nullptr && !in[i].fresh && !in[j].fresh)
-                {
-                    auto it = cache->find(key);
-                    if (it != cache->end())
-                        c = it->second;
-                }
-                if (c < 0)
-                    c = countIntersections(in[i].probes, in[j].probes);
-                if (cache != nullptr)
-                    next[key] = c;
-                if (c == 0)
-                    continue;
-                inter[i].emplace_back(j, c);
-                inter[j].emplace_back(i, c);
-                if (c >= config.N_thr && dskel(in[i].node, in[j].node) < config.D_prox)
-                    uf.unite(i, j);
+                pairs.emplace_back(std::min(i, j), std::max(i, j));
             }
+        }
+        std::sort(pairs.begin(), pairs.end());
+        for (const auto &[i, j] : pairs)
+        {
+            const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
+            const std::uint64_t key = ((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b;
+            int c = -1;
+            if (cache != nullptr && !in[i].fresh && !in[j].fresh)
+            {
+                auto it = cache->find(key);
+                if (it != cache->end())
+                    c = it->second;
+            }
+            if (c < 0)
+                c = countIntersections(in[i].probes, in[j].probes);
+            if (cache != nullptr)
+                next[key] = c;
+            if (c == 0)
+                continue;
+            inter[i].emplace_back(j, c);
+            inter[j].emplace_back(i, c);
+            if (c >= config.N_thr && dskel(in[i].node, in[j].node) < config.D_prox)
+                uf.unite(i, j);
+        }
         if (cache != nullptr)
             cache->swap(next);
         // Regions: union-find roots, then k-means splits of the large ones.
