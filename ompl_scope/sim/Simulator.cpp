@@ -178,17 +178,41 @@ namespace ompl_scope
         ++res.frames;
         const auto tMap = Clock::now();
         const MapUpdate &upd = map_->integrate(frame);
-        mirror_->apply(upd);
-        if (esdf_ && planner.needsEsdf())
+        const double integrateMs = msSince(tMap);
+        double mirrorMs = 0.0, esdfMs = 0.0;
+        auto mirrorAndFrontier = [&]
         {
+            const auto t0 = Clock::now();
+            mirror_->apply(upd);
+            mirrorMs = msSince(t0);
+            const auto t1 = Clock::now();
+            frontier_->update(upd);
+            st.frontierMs = msSince(t1);
+        };
+        const bool withEsdf = esdf_ && planner.needsEsdf();
+        auto esdf = [&]
+        {
+            const auto t0 = Clock::now();
             const Eigen::Vector3d r = Eigen::Vector3d::Constant(problem_.sensor.range);
             esdf_->setFocus(CellBox{map_->geometry().cellOf(s.p - r), map_->geometry().cellOf(s.p + r)});
             esdf_->update(upd);
+            esdfMs = msSince(t0);
+        };
+        // The ESDF and the mirror + frontier read the map and write only their own state: with a
+        // second thread they run side by side (each stage's time is then its own thread's).
+        if (withEsdf && workers_ && workers_->size() >= 2)
+            workers_->parallelFor(2, [&](unsigned, std::size_t b, std::size_t e)
+                                  {
+                                      for (std::size_t k = b; k < e; ++k)
+                                          k == 0 ? mirrorAndFrontier() : esdf();
+                                  });
+        else
+        {
+            if (withEsdf)
+                esdf();
+            mirrorAndFrontier();
         }
-        st.mappingMs = msSince(tMap);
-        const auto tFront = Clock::now();
-        frontier_->update(upd);
-        st.frontierMs = msSince(tFront);
+        st.mappingMs = integrateMs + mirrorMs + esdfMs;
         res.perception_ms["mapping"] += st.mappingMs;
         res.perception_ms["frontier"] += st.frontierMs;
         appendUpdate(st.pending, upd);

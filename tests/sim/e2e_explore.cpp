@@ -149,6 +149,22 @@ TEST(Explore, DeterministicModeRepeatsExactly)
     EXPECT_EQ(jsonString(slurp(a / "summary.json"), "terminated_by"), "time_limit");
 }
 
+// The thread count changes no result: with two threads SCOPE's ESDF runs beside the mirror and
+// frontier updates, and the camera and map split their loops.
+TEST(Explore, ScopeFliesTheSameWithOneAndTwoThreads)
+{
+    const fs::path a = freshDir("threads_1"), b = freshDir("threads_2");
+    const std::string common = "--problem " + kSrc +
+                               "/tests/data/maze_small.yaml --planner scope --deterministic --seed 3 "
+                               "--time-limit 30 --no-replay ";
+    ASSERT_EQ(explore(common + "--threads 1 --out " + a.string()).status, 0);
+    ASSERT_EQ(explore(common + "--threads 2 --out " + b.string()).status, 0);
+    const std::string ta = slurp(a / "trajectory.csv"), tb = slurp(b / "trajectory.csv");
+    EXPECT_GT(ta.size(), 1000u);
+    EXPECT_EQ(ta, tb);
+    EXPECT_EQ(slurp(a / "goals.csv"), slurp(b / "goals.csv"));
+}
+
 // Bad input: one line naming the file and field, exit status 2, no output folder.
 TEST(Explore, BadInputIsRejectedCleanly)
 {
