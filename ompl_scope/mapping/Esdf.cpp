@@ -3,8 +3,8 @@
 #include "ompl_scope/mapping/EsdfGrid.h"
 
 #include <algorithm>
-#include <stdexcept>
 #include <cmath>
+#include <stdexcept>
 #include <vector>
 
 namespace ompl_scope
@@ -85,7 +85,8 @@ namespace ompl_scope
         const int reach = 2 * m + 5;
         CellBox around = changes;
         around.extend(focus_.clipped(g));
-        const CellBox need = clip(CellBox{around.min - grid_.min, around.max - grid_.min}.inflated(Cell(reach, reach, 0)));
+        const CellBox need =
+            clip(CellBox{around.min - grid_.min, around.max - grid_.min}.inflated(Cell(reach, reach, 0)));
         if (need.empty())
             return;
         // The window moves when the need leaves it and shrinks when it is 3 steps wider than the

@@ -201,7 +201,8 @@ namespace ompl_scope
         // The ESDF and the mirror + frontier read the map and write only their own state: with a
         // second thread they run side by side (each stage's time is then its own thread's).
         if (withEsdf && workers_ && workers_->size() >= 2)
-            workers_->parallelFor(2, [&](unsigned, std::size_t b, std::size_t e)
+            workers_->parallelFor(2,
+                                  [&](unsigned, std::size_t b, std::size_t e)
                                   {
                                       for (std::size_t k = b; k < e; ++k)
                                           k == 0 ? mirrorAndFrontier() : esdf();

@@ -54,7 +54,7 @@ namespace ompl_scope
     }
 
     std::vector<std::pair<int, double>> SkeletonGraph::boundedSearch(int source, double maxDist,
-                                                                      SearchScratch &scratch) const
+                                                                     SearchScratch &scratch) const
     {
         std::vector<std::pair<int, double>> out;
         if (source < 0 || source >= (int)nodes_.size() || !nodes_[source].alive)

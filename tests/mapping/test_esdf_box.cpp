@@ -99,7 +99,8 @@ namespace
         cursor = (cursor + Cell(uni(-8, 8), uni(-8, 8), 0)).cwiseMax(Cell::Constant(2)).cwiseMin(d - Cell::Constant(3));
         for (int k = 0; k < 3; ++k)
         {
-            const Cell c = (cursor + Cell(uni(-2, 2), uni(-2, 2), uni(-2, 2))).cwiseMax(Cell::Zero()).cwiseMin(d - Cell::Ones());
+            const Cell c =
+                (cursor + Cell(uni(-2, 2), uni(-2, 2), uni(-2, 2))).cwiseMax(Cell::Zero()).cwiseMin(d - Cell::Ones());
             m.set(c, m.state(c) == Voxel::Free ? Voxel::Occupied : Voxel::Free);
         }
     }
