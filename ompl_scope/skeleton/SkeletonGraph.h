@@ -129,6 +129,10 @@ namespace ompl_scope
 
         /** \brief Dijkstra from sources with initial offsets; stops beyond maxDist. */
         GraphSearch search(const std::vector<std::pair<int, double>> &sources, double maxDist = kInf) const;
+        /** \brief search() that stops once every node of targets is settled: the targets' distances
+            (and their paths) are search()'s, other nodes' may be larger or infinite. */
+        GraphSearch searchUntilSettled(const std::vector<std::pair<int, double>> &sources,
+                                       const std::vector<int> &targets) const;
         /** \brief The nodes within maxDist of source along the graph, as (id, d_skel) sorted by id:
             the distances search({{source, 0}}, maxDist) gives them, at the cost of the nodes it
             visits (scratch carries the marks between calls). */
@@ -140,6 +144,8 @@ namespace ompl_scope
         void writeGraphML(std::ostream &out, const std::vector<int> &activated, const std::vector<int> &region) const;
 
     private:
+        GraphSearch searchUntil(const std::vector<std::pair<int, double>> &sources, double maxDist,
+                                const std::vector<int> *targets) const;
         long bucketKey(const Eigen::Vector3d &p) const;
         double coarseValue(const Cell &cc) const;
         Eigen::Vector3d coarseCenter(const Cell &cc) const;

@@ -19,6 +19,18 @@ namespace ompl_scope
 
     GraphSearch SkeletonGraph::search(const std::vector<std::pair<int, double>> &sources, double maxDist) const
     {
+        return searchUntil(sources, maxDist, nullptr);
+    }
+
+    GraphSearch SkeletonGraph::searchUntilSettled(const std::vector<std::pair<int, double>> &sources,
+                                                  const std::vector<int> &targets) const
+    {
+        return searchUntil(sources, kInf, &targets);
+    }
+
+    GraphSearch SkeletonGraph::searchUntil(const std::vector<std::pair<int, double>> &sources, double maxDist,
+                                           const std::vector<int> *targets) const
+    {
         GraphSearch r;
         r.dist.assign(nodes_.size(), kInf);
         r.hops.assign(nodes_.size(), -1);
@@ -32,12 +44,33 @@ namespace ompl_scope
                 r.hops[s.first] = 0;
                 open.emplace(s.second, s.first);
             }
+        // Targets still to settle (a node is settled at its first pop at its final distance).
+        std::vector<char> pending;
+        int left = 0;
+        if (targets != nullptr)
+        {
+            pending.assign(nodes_.size(), 0);
+            for (int t : *targets)
+                if (t >= 0 && t < (int)nodes_.size() && nodes_[t].alive && !pending[t])
+                {
+                    pending[t] = 1;
+                    ++left;
+                }
+            if (left == 0)
+                return r;
+        }
         while (!open.empty())
         {
             const auto [d, u] = open.top();
             open.pop();
             if (d > r.dist[u] || d > maxDist)
                 continue;
+            if (targets != nullptr && pending[u])
+            {
+                pending[u] = 0;
+                if (--left == 0)
+                    break;
+            }
             for (int v : nodes_[u].adj)
             {
                 const double nd = d + (nodes_[v].position - nodes_[u].position).norm();

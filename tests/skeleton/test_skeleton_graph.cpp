@@ -289,3 +289,38 @@ TEST(SkeletonGraph, SearchesAwayFromTheTouchedPositionsStandAfterAnUpdate)
     EXPECT_GT(kept, 0);
     EXPECT_GT(changed, 0);
 }
+
+TEST(SkeletonGraph, SearchUntilSettledGivesTheTargetsFullDistances)
+{
+    // From the west end, targets near and far on the T junction: their distances and paths are the
+    // full search's, and with only near targets the search stops before the far nodes.
+    const Field f = tJunction();
+    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
+    SkeletonGraph g(
+        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
+    g.rebuild();
+    std::vector<int> alive;
+    for (int i = 0; i < (int)g.nodes().size(); ++i)
+        if (g.nodes()[i].alive)
+            alive.push_back(i);
+    ASSERT_GE(alive.size(), 8u);
+    const int west =
+        *std::min_element(alive.begin(), alive.end(),
+                          [&](int a, int b) { return g.nodes()[a].position.x() < g.nodes()[b].position.x(); });
+    const GraphSearch full = g.search({{west, 0.0}});
+    std::vector<int> byDist = alive;
+    std::sort(byDist.begin(), byDist.end(), [&](int a, int b) { return full.dist[a] < full.dist[b]; });
+    const std::vector<int> near(byDist.begin() + 1, byDist.begin() + 3);
+    const std::vector<int> mixed{byDist[2], byDist.back(), byDist[byDist.size() / 2]};
+    for (const auto &targets : {near, mixed})
+    {
+        const GraphSearch part = g.searchUntilSettled({{west, 0.0}}, targets);
+        for (int t : targets)
+        {
+            EXPECT_EQ(part.dist[t], full.dist[t]) << "target " << t;
+            EXPECT_EQ(part.pathTo(t), full.pathTo(t)) << "target " << t;
+        }
+    }
+    // Stopped early: the farthest node is not reached when only the near ones are asked for.
+    EXPECT_EQ(g.searchUntilSettled({{west, 0.0}}, near).dist[byDist.back()], SkeletonGraph::kInf);
+}

@@ -30,13 +30,17 @@ namespace ompl_scope
             const double c = minOver(gs.dist, regs[j - 1]);
             C(0, j) = C(j, 0) = c < inf ? c : big;
         }
-        for (int i = 1; i < n; ++i)
+        for (int i = 1; i + 1 < n; ++i)
         {
-            // C_ij = min over node pairs of d_skel: one multi-source search per region.
+            // C_ij = min over node pairs of d_skel: one multi-source search per region, until the
+            // nodes of the regions after it are settled (the last region's row is the others').
             std::vector<std::pair<int, double>> src;
             for (int id : regs[i - 1])
                 src.emplace_back(id, 0.0);
-            const GraphSearch si = graph.search(src);
+            std::vector<int> later;
+            for (int j = i + 1; j < n; ++j)
+                later.insert(later.end(), regs[j - 1].begin(), regs[j - 1].end());
+            const GraphSearch si = graph.searchUntilSettled(src, later);
             for (int j = i + 1; j < n; ++j)
             {
                 const double c = minOver(si.dist, regs[j - 1]);
