@@ -153,6 +153,9 @@ namespace ompl_scope
         makeShared(n.z());
         packed_.clear();
         packed_.resize((std::size_t)n.x() * n.y());
+        // A settled obstacle packs the same in every cell (its offset to itself is zero).
+        std::uint32_t settledCode = 0;
+        encode(settledCell(0, 0, 0), true, 0, 0, 0, settledCode);
         dataCell ***nd = new dataCell **[n.x()];
         bool ***ng = new bool **[n.x()];
         for (int x = 0; x < n.x(); ++x)
@@ -172,8 +175,6 @@ namespace ompl_scope
                 {
                     // Offsets are relative: only the new cells above and below are written.
                     std::unique_ptr<std::uint32_t[]> p(new std::uint32_t[n.z()]);
-                    std::uint32_t settledCode = 0;
-                    encode(settledCell(x, y, 0), true, x, y, 0, settledCode);
                     for (int z = 0; z < n.z(); ++z)
                         p[z] = settledCode;
                     std::copy(op, op + sizeZ, p.get() + off.z());

@@ -91,6 +91,16 @@ namespace
         f.compute();
         return f;
     }
+
+    // The T junction's field and its graph, rebuilt (the graph reads the field it holds).
+    struct TJunctionGraph
+    {
+        Field field = tJunction();
+        FunctionDistanceSource source{field.g, [this](const Cell &c) { return field.dist[field.g.index(c)]; }};
+        SkeletonGraph graph{
+            source, [this](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return field.segFree(a, b); }, cfg()};
+        TJunctionGraph() { graph.rebuild(); }
+    };
 }  // namespace
 
 TEST(SkeletonGraph, CorridorGivesAChain)
@@ -126,11 +136,8 @@ TEST(SkeletonGraph, CorridorGivesAChain)
 
 TEST(SkeletonGraph, TJunctionHasADegreeThreeNode)
 {
-    const Field f = tJunction();
-    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
-    SkeletonGraph g(
-        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
-    g.rebuild();
+    const TJunctionGraph t;
+    const SkeletonGraph &g = t.graph;
     int deg3 = 0;
     for (const auto &n : g.nodes())
         if (n.alive && n.adj.size() >= 3)
@@ -218,11 +225,8 @@ TEST(SkeletonGraph, BoundedSearchGivesTheBoundedDijkstrasDistances)
 {
     // The T junction: from every node, the nodes within 3 m and their d_skel equal search()'s,
     // with one scratch reused across all the searches.
-    const Field f = tJunction();
-    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
-    SkeletonGraph g(
-        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
-    g.rebuild();
+    const TJunctionGraph t;
+    const SkeletonGraph &g = t.graph;
     ASSERT_GE(g.numNodes(), 8u);
     SearchScratch scratch;
     int partial = 0;
@@ -294,11 +298,8 @@ TEST(SkeletonGraph, SearchUntilSettledGivesTheTargetsFullDistances)
 {
     // From the west end, targets near and far on the T junction: their distances and paths are the
     // full search's, and with only near targets the search stops before the far nodes.
-    const Field f = tJunction();
-    FunctionDistanceSource src(f.g, [&](const Cell &c) { return f.dist[f.g.index(c)]; });
-    SkeletonGraph g(
-        src, [&](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); }, cfg());
-    g.rebuild();
+    const TJunctionGraph t;
+    const SkeletonGraph &g = t.graph;
     std::vector<int> alive;
     for (int i = 0; i < (int)g.nodes().size(); ++i)
         if (g.nodes()[i].alive)
