@@ -80,6 +80,25 @@ namespace ompl_scope
         return (z * 1024 + y) * 1024 + x;
     }
 
+    std::vector<int> SkeletonGraph::idsInBuckets(const Eigen::Vector3d &lo, const Eigen::Vector3d &hi) const
+    {
+        // Every live node inside [lo, hi] (and others of the same buckets), ascending: the loops
+        // over them visit the nodes a whole-graph loop would act on, in its order.
+        const Eigen::Vector3d a = (lo - source_.geometry().origin) / bucket_,
+                              b = (hi - source_.geometry().origin) / bucket_;
+        std::vector<int> ids;
+        for (long z = (long)std::floor(a.z()); z <= (long)std::floor(b.z()); ++z)
+            for (long y = (long)std::floor(a.y()); y <= (long)std::floor(b.y()); ++y)
+                for (long x = (long)std::floor(a.x()); x <= (long)std::floor(b.x()); ++x)
+                {
+                    auto it = buckets_.find(((z + 512) * 1024 + (y + 512)) * 1024 + (x + 512));
+                    if (it != buckets_.end())
+                        ids.insert(ids.end(), it->second.begin(), it->second.end());
+                }
+        std::sort(ids.begin(), ids.end());
+        return ids;
+    }
+
     Eigen::Vector3d SkeletonGraph::coarseCenter(const Cell &cc) const
     {
         const int n = config_.downsample;
@@ -315,7 +334,7 @@ namespace ompl_scope
         std::set<int> dirty;
         // Nodes in the box that are still candidates stay (a stable graph keeps goals stable);
         // the others go.
-        for (int id = 0; id < (int)nodes_.size(); ++id)
+        for (int id : idsInBuckets(coarseCenter(B.min), coarseCenter(B.max)))
             if (nodes_[id].alive && B.contains(nodes_[id].cell) && !isCandidate(nodes_[id].cell, vals, V))
             {
                 for (int j : nodes_[id].adj)
@@ -356,7 +375,10 @@ namespace ompl_scope
             double t0 = 0.0, t1 = 1.0;
             return detail::clipSlabs(boxLo, boxHi, pa, pd, t0, t1);
         };
-        for (int id = 0; !edgeBox.empty() && id < (int)nodes_.size(); ++id)
+        // An edge is at most d_conn long (connect()): both ends of one through the box lie within
+        // d_conn of it.
+        const Eigen::Vector3d reach = Eigen::Vector3d::Constant(config_.d_conn);
+        for (int id : edgeBox.empty() ? std::vector<int>() : idsInBuckets(lo - reach, hi + reach))
             if (nodes_[id].alive)
                 for (int j : std::vector<int>(nodes_[id].adj))
                 {

@@ -147,6 +147,7 @@ namespace ompl_scope
         GraphSearch searchUntil(const std::vector<std::pair<int, double>> &sources, double maxDist,
                                 const std::vector<int> *targets) const;
         long bucketKey(const Eigen::Vector3d &p) const;
+        std::vector<int> idsInBuckets(const Eigen::Vector3d &lo, const Eigen::Vector3d &hi) const;
         double coarseValue(const Cell &cc) const;
         Eigen::Vector3d coarseCenter(const Cell &cc) const;
         bool isCandidate(const Cell &cc, const std::vector<double> &vals, const CellBox &vb) const;
