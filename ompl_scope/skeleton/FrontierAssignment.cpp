@@ -57,9 +57,21 @@ namespace ompl_scope
 
     int FrontierAssignment::update(const SkeletonGraph &graph, const FrontierManager &frontier)
     {
+        const auto &gn = graph.nodes();
+        // Nodes whose aggregate may change: those of every entry made, remade or dropped.
+        std::vector<char> dirty(std::max(gn.size(), nodes_.size()), 0);
+        std::vector<int> dirtyIds, remade;
+        auto markEntry = [&](const Entry &e)
+        {
+            for (int n : e.node)
+                if (n >= 0 && !dirty[n])
+                {
+                    dirty[n] = 1;
+                    dirtyIds.push_back(n);
+                }
+        };
         std::unordered_set<int> live;
         int recomputed = 0;
-        const auto &gn = graph.nodes();
         for (const FrontierCluster &c : frontier.clusters())
         {
             if (c.viewpoints.empty())
@@ -71,7 +83,8 @@ namespace ompl_scope
             {
                 const Entry &e = it->second;
                 for (std::size_t s = 0; s < e.node.size(); ++s)
-                    if (e.node[s] < 0 || !gn[e.node[s]].alive || gn[e.node[s]].stamp != e.stamp[s])
+                    if (e.node[s] < 0 || e.node[s] >= (int)gn.size() || !gn[e.node[s]].alive ||
+                        gn[e.node[s]].stamp != e.stamp[s])
                     {
                         redo = true;
                         break;
@@ -82,37 +95,72 @@ namespace ompl_scope
             }
             if (redo)
             {
-                assign(graph, c, byCluster_[c.id]);
+                Entry &e = byCluster_[c.id];
+                markEntry(e);
+                assign(graph, c, e);
+                markEntry(e);
+                remade.push_back(c.id);
                 ++recomputed;
             }
         }
         for (auto it = byCluster_.begin(); it != byCluster_.end();)
-            it = live.count(it->first) ? std::next(it) : byCluster_.erase(it);
+            if (live.count(it->first))
+                ++it;
+            else
+            {
+                markEntry(it->second);
+                it = byCluster_.erase(it);
+            }
 
-        nodes_.assign(gn.size(), NodeFrontier());
+        // A dirty node's aggregate is summed again over its clusters in ascending id, each one's
+        // samples in order: the order a sum over every cluster would add them in, so the centroids
+        // repeat to the bit whatever changed before.
+        std::vector<int> cids(remade);
+        for (int n : dirtyIds)
+            if (n < (int)nodes_.size())
+                for (const auto &cc : nodes_[n].clusters)
+                    if (byCluster_.count(cc.first))
+                        cids.push_back(cc.first);
+        std::sort(cids.begin(), cids.end());
+        cids.erase(std::unique(cids.begin(), cids.end()), cids.end());
+        nodes_.resize(gn.size());
+        for (int n : dirtyIds)
+            if (n < (int)nodes_.size())
+                nodes_[n] = NodeFrontier();
+        for (int cid : cids)
+            addSamples(cid, *frontier.find(cid), &dirty, nodes_);
+        return recomputed;
+    }
+
+    void FrontierAssignment::addSamples(int cid, const FrontierCluster &c, const std::vector<char> *only,
+                                        std::vector<NodeFrontier> &nodes) const
+    {
+        const Entry &e = byCluster_.at(cid);
+        for (std::size_t s = 0; s < e.node.size(); ++s)
+        {
+            const int n = e.node[s];
+            if (n < 0 || n >= (int)nodes.size() || (only != nullptr && !(*only)[n]))
+                continue;
+            NodeFrontier &nf = nodes[n];
+            ++nf.count;
+            nf.sum += c.samples[s];
+            if (nf.clusters.empty() || nf.clusters.back().first != cid)
+                nf.clusters.emplace_back(cid, 0);
+            ++nf.clusters.back().second;
+        }
+    }
+
+    std::vector<NodeFrontier> FrontierAssignment::recount(const FrontierManager &frontier) const
+    {
+        std::vector<NodeFrontier> out(nodes_.size());
         std::vector<int> ids;
         ids.reserve(byCluster_.size());
         for (const auto &kv : byCluster_)
             ids.push_back(kv.first);
-        std::sort(ids.begin(), ids.end());  // fixed order: sums repeat exactly
+        std::sort(ids.begin(), ids.end());
         for (int cid : ids)
-        {
-            const Entry &e = byCluster_[cid];
-            const FrontierCluster *c = frontier.find(cid);
-            for (std::size_t s = 0; s < e.node.size(); ++s)
-            {
-                const int n = e.node[s];
-                if (n < 0)
-                    continue;
-                NodeFrontier &nf = nodes_[n];
-                ++nf.count;
-                nf.sum += c->samples[s];
-                if (nf.clusters.empty() || nf.clusters.back().first != cid)
-                    nf.clusters.emplace_back(cid, 0);
-                ++nf.clusters.back().second;
-            }
-        }
-        return recomputed;
+            addSamples(cid, *frontier.find(cid), nullptr, out);
+        return out;
     }
 
     std::vector<int> FrontierAssignment::activatedIds() const

@@ -26,7 +26,8 @@ namespace ompl_scope
         the nearest node within range that sees it (line of sight through free cells); a sample no
         node sees goes to the nearest node within twice the range, so no frontier is ever lost to
         the planner. Kept per cluster and recomputed only for clusters that are new, or whose nodes
-        were removed, or that a new node came near. Dormant clusters (no viewpoint) are ignored. */
+        were removed, or that a new node came near; so are the node aggregates, for the nodes of
+        those clusters only. Dormant clusters (no viewpoint) are ignored. */
     class FrontierAssignment
     {
     public:
@@ -42,6 +43,10 @@ namespace ompl_scope
         int update(const SkeletonGraph &graph, const FrontierManager &frontier);
         /** \brief Per node id (index into graph.nodes()). */
         const std::vector<NodeFrontier> &nodes() const { return nodes_; }
+        /** \brief The per-node aggregates summed again over every kept cluster (ascending id, each
+            one's samples in order): what update() keeps, by recomputing only the nodes of the
+            clusters it made, remade or dropped. */
+        std::vector<NodeFrontier> recount(const FrontierManager &frontier) const;
         /** \brief True when node id owns frontier. */
         bool activated(int id) const { return id >= 0 && id < (int)nodes_.size() && nodes_[id].count > 0; }
         /** \brief Ids of the activated nodes, ascending. */
@@ -57,6 +62,9 @@ namespace ompl_scope
             std::vector<std::size_t> stamp;  // the node's stamp when assigned (ids are reused)
         };
         void assign(const SkeletonGraph &graph, const FrontierCluster &c, Entry &e) const;
+        // Adds cluster cid's samples to their nodes' aggregates (only those marked in only, if given).
+        void addSamples(int cid, const FrontierCluster &c, const std::vector<char> *only,
+                        std::vector<NodeFrontier> &nodes) const;
 
         const ExplorationMap &map_;
         double range_;

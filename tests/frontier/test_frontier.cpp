@@ -2,6 +2,7 @@
    frontier/Blacklist, against brute force on small maps. */
 #include "ompl_scope/frontier/Blacklist.h"
 #include "ompl_scope/frontier/Frontier.h"
+#include "tests/util/WalledTruth.h"
 
 #include <gtest/gtest.h>
 
@@ -18,15 +19,7 @@ namespace
     // A 4 x 4 x 2 m room: walls, floor and ceiling, and an inner wall x in [2.0, 2.1], y < 2.5.
     TruthGrid roomTruth()
     {
-        TruthGrid t(GridGeometry::fromBox(kBounds, 0.1));
-        const Eigen::Vector3i d = t.geometry().dims;
-        for (int z = 0; z < d.z(); ++z)
-            for (int y = 0; y < d.y(); ++y)
-                for (int x = 0; x < d.x(); ++x)
-                    if (x == 0 || y == 0 || z == 0 || x == d.x() - 1 || y == d.y() - 1 || z == d.z() - 1 ||
-                        (x == 20 && y < 25))
-                        t.setOccupied(Cell(x, y, z));
-        return t;
+        return fixtures::walledTruth(kBounds, [](int x, int y) { return x == 20 && y < 25; });
     }
 
     SensorConfig camConfig()

@@ -1,0 +1,110 @@
+// FrontierAssignment on a real pipeline (depth camera, map, frontier stage, ESDF, skeleton graph):
+// the node aggregates it keeps incrementally equal, bit for bit, those summed again over every
+// cluster, frame after frame.
+#include "ompl_scope/skeleton/FrontierAssignment.h"
+
+#include "ompl_scope/mapping/Esdf.h"
+#include "ompl_scope/sensing/DepthCamera.h"
+#include "ompl_scope/skeleton/DistanceSource.h"
+#include "tests/util/WalledTruth.h"
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <random>
+#include <string>
+
+using namespace ompl_scope;
+
+namespace
+{
+    const Box3 kBounds{{0, 0, 0}, {8, 6, 2}};
+
+    // An 8 x 6 x 2 m box with two inner walls that leave doorways.
+    TruthGrid twoRooms()
+    {
+        return fixtures::walledTruth(kBounds, [](int x, int y) { return (x == 30 && y < 40) || (x == 55 && y > 20); });
+    }
+
+    void expectSame(const std::vector<NodeFrontier> &a, const std::vector<NodeFrontier> &b, const std::string &what)
+    {
+        ASSERT_EQ(a.size(), b.size()) << what;
+        for (std::size_t n = 0; n < a.size(); ++n)
+        {
+            EXPECT_EQ(a[n].count, b[n].count) << what << ", node " << n;
+            // Exact: the same samples added in the same order.
+            EXPECT_EQ(a[n].sum.x(), b[n].sum.x()) << what << ", node " << n;
+            EXPECT_EQ(a[n].sum.y(), b[n].sum.y()) << what << ", node " << n;
+            EXPECT_EQ(a[n].sum.z(), b[n].sum.z()) << what << ", node " << n;
+            EXPECT_EQ(a[n].clusters, b[n].clusters) << what << ", node " << n;
+        }
+    }
+}  // namespace
+
+TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
+{
+    const TruthGrid truth = twoRooms();
+    const GridGeometry &g = truth.geometry();
+    ExplorationMap map(g, kBounds);
+    SensorConfig sc;
+    sc.hfov_deg = 90;
+    sc.vfov_deg = 60;
+    sc.range = 3.0;
+    sc.width = 64;
+    sc.height = 48;
+    DepthCamera cam(sc);
+    FrontierConfig fc;
+    fc.min_cluster_size = 20;
+    FrontierManager frontier(map, cam, 0.2, fc);
+    Esdf esdf(map, 1.0);
+    EsdfDistanceSource source(esdf, g);
+    SkeletonConfig skc;
+    skc.downsample = 2;
+    skc.d_thr = 0.6;
+    skc.d_conn = 1.5;
+    skc.min_clearance = 0.3;
+    skc.z_min = 0.5;
+    skc.z_max = 1.5;
+    SkeletonGraph graph(
+        source, [&map](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return map.segmentFree(a, b); }, skc);
+    FrontierAssignment assign(map, 2.5);
+
+    // A walk through both doorways with turns on the spot, then a seeded random walk over the
+    // free space (the map keeps changing at the edges of what is known).
+    std::vector<std::pair<Eigen::Vector3d, double>> poses = {
+        {{1.5, 1.5, 1.0}, 0.0}, {{1.5, 1.5, 1.0}, 1.6},  {{2.0, 4.5, 1.0}, 0.0},  {{3.5, 4.5, 1.0}, -0.8},
+        {{4.5, 3.0, 1.0}, 0.0}, {{4.5, 1.0, 1.0}, 0.4},  {{6.5, 1.0, 1.0}, 1.6},  {{6.5, 4.5, 1.0}, 3.1},
+        {{4.0, 1.5, 1.0}, 3.1}, {{1.0, 4.8, 1.2}, -1.6}, {{7.2, 5.0, 0.8}, -2.4}, {{2.5, 2.5, 1.0}, 0.8}};
+    std::mt19937 rng(7);
+    std::uniform_real_distribution<double> ux(0.4, 7.6), uy(0.4, 5.6), uz(0.5, 1.5), uyaw(-3.1, 3.1);
+    while (poses.size() < 40)
+    {
+        const Eigen::Vector3d p(ux(rng), uy(rng), uz(rng));
+        if (!truth.occupied(g.cellOf(p)) && std::abs(p.x() - 3.05) > 0.3 && std::abs(p.x() - 5.55) > 0.3)
+            poses.emplace_back(p, uyaw(rng));
+    }
+    int recomputedTotal = 0, maxActivated = 0, droppedNodes = 0;
+    const int m = (int)std::ceil(esdf.maxDistance() / g.res) + 1;
+    for (std::size_t k = 0; k < poses.size(); ++k)
+    {
+        const MapUpdate &u = map.integrate(cam.capture(truth, poses[k].first, poses[k].second));
+        frontier.update(u);
+        esdf.update(u);
+        graph.update(u.box.inflated(Cell::Constant(m)).clipped(g), u.box.inflated(Cell::Constant(3)).clipped(g));
+        for (int id : graph.removed())
+            droppedNodes += assign.activated(id);
+        recomputedTotal += assign.update(graph, frontier);
+        const std::string what = "after frame " + std::to_string(k);
+        ASSERT_EQ(assign.nodes().size(), graph.nodes().size()) << what;
+        expectSame(assign.nodes(), assign.recount(frontier), what);
+        // Activated nodes are live.
+        for (int id : assign.activatedIds())
+            EXPECT_TRUE(graph.nodes()[id].alive) << what << ", node " << id;
+        maxActivated = std::max(maxActivated, (int)assign.activatedIds().size());
+    }
+    // The walk exercised what the incremental path must handle: clusters remade and dropped,
+    // activated nodes removed, several nodes activated at once.
+    EXPECT_GT(recomputedTotal, (int)poses.size());
+    EXPECT_GT(droppedNodes, 0);
+    EXPECT_GE(maxActivated, 3);
+}
