@@ -149,7 +149,7 @@ namespace ompl_scope
         Box3 changed{g.center(ctx.changes.box.min), g.center(ctx.changes.box.max)};
         const double reach = reg_.probe.d_init + reg_.probe.D_max + g.res;
         std::vector<RegionInput> in;
-        std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> cache;
+        in.reserve(activated.size());
         for (int id : activated)
         {
             RegionInput r;
@@ -163,15 +163,13 @@ namespace ompl_scope
             // Probes only change when the map in their reach or their origin changed.
             if (it != probeCache_.end() && !touched && (it->second.first - r.centroid).norm() < 1e-6)
             {
-                r.probes = it->second.second;
+                r.probes = std::move(it->second.second);  // the cache is rebuilt from in below
                 r.fresh = false;
             }
             else
                 r.probes = castProbes(ctx.map, ctx.problem.task_box, r.centroid, reg_.probe);
-            cache[id] = {r.centroid, r.probes};
             in.push_back(std::move(r));
         }
-        probeCache_ = std::move(cache);
         // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source,
         // each costing the few nodes within D_prox, not the graph's size), kept while the graph
         // within D_prox of the source stands (forgetSearchesNear).
@@ -188,6 +186,10 @@ namespace ompl_scope
             return at != near.end() && at->first == b ? at->second : SkeletonGraph::kInf;
         };
         regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
+        // The probes move into the cache (activated is ascending: each insertion at the end).
+        probeCache_.clear();
+        for (RegionInput &r : in)
+            probeCache_.emplace_hint(probeCache_.end(), r.node, std::make_pair(r.centroid, std::move(r.probes)));
     }
 
     void ScopePlanner::forgetSearchesNear(const std::vector<Eigen::Vector3d> &touched)
@@ -278,6 +280,7 @@ namespace ompl_scope
 
         GraphSearch gs;
         std::vector<int> hops;
+        std::vector<std::pair<int, double>> sources;
         Candidate best;
         bool found = false;
         {
@@ -287,7 +290,6 @@ namespace ompl_scope
                 ctx.checker.searchStart(ctx.state.position).value_or(ctx.checker.snapToCell(ctx.state.position));
             routeStart_ = p;
             seenFromStart_.clear();
-            std::vector<std::pair<int, double>> sources;
             std::vector<int> startIds;
             const std::vector<int> near = graph_->within(p, startRange_);
             for (int id : near)
@@ -313,11 +315,22 @@ namespace ompl_scope
                 sources.emplace_back(far.front(), (graph_->nodes()[far.front()].position - p).norm());
                 startIds.push_back(far.front());
             }
-            gs = graph_->search(sources);
             hops = graph_->hopsFrom(startIds, 3);
             if (usePp_)
+            {
+                // The proximal planner reads the graph distances and paths of its candidates (the
+                // activated nodes within h_skel < 3) only: the search stops once they are settled.
+                std::vector<int> candidates;
+                for (int id : activated)
+                    if (hops[id] >= 0 && hops[id] < 3)
+                        candidates.push_back(id);
+                gs = graph_->searchUntilSettled(sources, candidates);
                 found = proximal(ctx, gs, hops, activated, best);
+            }
         }
+        // The region-sequence planner and its standing target read every node's distance.
+        if (!found)
+            gs = graph_->search(sources);
         if (found)
             rspTarget_ = -1;
         else if (usePp_ && useRsp_ && rspTarget_ >= 0 && rspTarget_ < (int)gs.dist.size() &&
