@@ -60,9 +60,16 @@ namespace ompl_scope
             for (int i = 0; i < n; ++i)
             {
                 int best = 0;
+                double bestD = (points[i] - centres[0]).squaredNorm();
                 for (int c = 1; c < k; ++c)
-                    if ((points[i] - centres[c]).squaredNorm() < (points[i] - centres[best]).squaredNorm())
+                {
+                    const double d = (points[i] - centres[c]).squaredNorm();
+                    if (d < bestD)
+                    {
+                        bestD = d;
                         best = c;
+                    }
+                }
                 changed |= best != label[i] || it == 0;
                 label[i] = best;
             }

@@ -152,3 +152,62 @@ TEST(Regions, AlgorithmOneAndIsolation)
     c.T_size = 1;
     EXPECT_EQ(analyzeRegions({n10, n11, n12}, dskel, c).regions.size(), 3u);
 }
+
+TEST(Regions, PairCacheGivesTheSameRegionsAsFreshAnalyses)
+{
+    // A chain of 30 nodes along x whose probes cross their neighbours': one union-find group, split
+    // by k-means (T_size 4). Calls with the pair cache, as the planner makes them (only node 7's
+    // probes recast), against fresh calls: the same regions whether node 7 moved 1.2 m sideways or not.
+    auto chain = [](double shift7)
+    {
+        std::vector<RegionInput> in;
+        for (int i = 0; i < 30; ++i)
+        {
+            const double x = i * 1.0, y = i == 7 ? shift7 : 0.0;
+            RegionInput r;
+            r.node = 100 + i;
+            r.centroid = Eigen::Vector3d(x, y + 0.3 * (i % 3), 1.0);
+            // Rising lines at even nodes, falling ones at odd nodes: neighbours cross four times.
+            const double rise = i % 2 == 0 ? 1.0 : -1.0;
+            for (int s = 0; s < 2; ++s)
+            {
+                Probe p;
+                p.valid = true;
+                p.dir = s;
+                p.a = Eigen::Vector2d(x - 1.5, y - rise + 0.3 * s);
+                p.b = Eigen::Vector2d(x + 1.5, y + rise + 0.3 * s);
+                p.depth = (p.b - p.a).norm();
+                r.probes.push_back(p);
+            }
+            r.fresh = i == 7;
+            in.push_back(r);
+        }
+        return in;
+    };
+    RegionConfig c;
+    c.N_thr = 2;
+    c.D_prox = 5.0;
+    c.T_size = 4;
+    auto dskel = [](int a, int b) { return std::abs(a - b) * 1.0; };
+    auto same = [](const RegionResult &a, const RegionResult &b)
+    {
+        ASSERT_EQ(a.regions.size(), b.regions.size());
+        for (std::size_t r = 0; r < a.regions.size(); ++r)
+        {
+            EXPECT_EQ(a.regions[r].nodes, b.regions[r].nodes);
+            EXPECT_EQ(a.regions[r].n_ext, b.regions[r].n_ext);
+            EXPECT_EQ(a.regions[r].s_iso, b.regions[r].s_iso);
+        }
+        EXPECT_EQ(a.regionOf, b.regionOf);
+    };
+    IntersectionCache pairs;
+    for (double shift : {0.0, 0.0, 1.2, 1.2, 0.0})
+    {
+        const std::vector<RegionInput> in = chain(shift);
+        const RegionResult cached = analyzeRegions(in, dskel, c, &pairs);
+        const RegionResult fresh = analyzeRegions(in, dskel, c);
+        same(cached, fresh);
+        EXPECT_GE(cached.regions.size(), 8u);  // 30 nodes in groups of at most 4
+        EXPECT_FALSE(pairs.empty());
+    }
+}
