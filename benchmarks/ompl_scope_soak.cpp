@@ -12,6 +12,7 @@
 #include <ompl/util/RandomNumbers.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cstdio>
 #include <fstream>
 #include <iostream>
@@ -25,8 +26,8 @@ namespace
         "usage: ompl_scope_soak --problems FILE... --planners a,b,... --rounds N [--maps DIR] [--seed S]\n"
         "                       [--time-limit S] [--max-growth F] [--out CSV]\n"
         "  Runs every planner on every problem N times in this process (round r uses seed S + r) and\n"
-        "  prints the resident memory after each run; exits 1 when the memory after the last round\n"
-        "  exceeds the memory after round 2 by more than the fraction F (default 0.10).\n";
+        "  prints the resident memory after each run; exits 1 when the median over the last round's\n"
+        "  runs exceeds the median over round 2's by more than the fraction F (default 0.10).\n";
 
     struct Args
     {
@@ -127,10 +128,13 @@ int main(int argc, char **argv)
             csv << "index,round,problem,planner,seed,completed,terminated_by,exploration_time_s,coverage_m3,collisions,"
                    "resident_mb\n";
             std::printf("%s", csv.str().c_str());
+            // A round's level is the median over its runs: what the allocator keeps after one run
+            // swings by a megabyte or two either way (trimmed or not), a leak moves every run.
             double afterRound2 = 0, last = 0;
             int index = 0, failures = 0;
             for (int r = 1; r <= a.rounds; ++r)
             {
+                std::vector<double> round;
                 for (const auto &problem : a.problems)
                     for (const auto &name : a.planners)
                     {
@@ -164,17 +168,21 @@ int main(int argc, char **argv)
                         csv << line;
                         std::printf("%s", line.c_str());
                         std::fflush(stdout);
-                        last = mb;
+                        round.push_back(mb);
                     }
+                std::sort(round.begin(), round.end());
+                const std::size_t h = round.size() / 2;
+                last = round.size() % 2 ? round[h] : 0.5 * (round[h - 1] + round[h]);
                 if (r == 2)
                     afterRound2 = last;
             }
             if (!a.out.empty())
                 writeFileAtomically(a.out, [&](std::ostream &o) { o << csv.str(); });
             const double growth = afterRound2 > 0 ? last / afterRound2 - 1.0 : 0.0;
-            std::fprintf(stderr,
-                         "[soak] resident after round 2: %.1f MB, after round %d: %.1f MB (%+.1f %%, bound %.1f %%)\n",
-                         afterRound2, a.rounds, last, 100.0 * growth, 100.0 * a.maxGrowth);
+            std::fprintf(
+                stderr,
+                "[soak] resident, median over round 2: %.1f MB, over round %d: %.1f MB (%+.1f %%, bound %.1f %%)\n",
+                afterRound2, a.rounds, last, 100.0 * growth, 100.0 * a.maxGrowth);
             if (failures > 0)
             {
                 std::fprintf(stderr, "[soak] %d runs touched the truth\n", failures);

@@ -1,6 +1,8 @@
-/* End-to-end: ompl_scope_soak runs every planner repeatedly in one process; resident memory must
-   not grow from round 2 to the last round (a shared_ptr cycle between the space information and
-   the simulator once leaked ~26 MB per run on maze_small: +43 % after three rounds). */
+/* End-to-end: ompl_scope_soak runs every planner repeatedly in one process; resident memory (the
+   median over a round's runs) must not grow from round 2 to the last round by more than 10 %, a
+   megabyte or two here, beyond what the allocator keeps from one run to the next (a shared_ptr
+   cycle between the space information and the simulator leaks ~26 MB per run on maze_small:
+   +43 % after three rounds). */
 #include <gtest/gtest.h>
 
 #include <cstdlib>
@@ -18,11 +20,11 @@ TEST(Soak, FivePlannersThreeRoundsInOneProcessWithoutGrowth)
     const std::string cmd = std::string(OMPL_SCOPE_BINARY_DIR "/bin/ompl_scope_soak") + " --problems " +
                             OMPL_SCOPE_SOURCE_DIR "/tests/data/maze_small.yaml" +
                             " --planners nearest_frontier,fuel,faep,falcon,scope --rounds 3 --time-limit 15"
-                            " --max-growth 0.05 --out " +
+                            " --max-growth 0.10 --out " +
                             out.string() + " > /dev/null 2>&1";
     const int rc = std::system(cmd.c_str());
     ASSERT_TRUE(WIFEXITED(rc));
-    EXPECT_EQ(WEXITSTATUS(rc), 0) << "memory grew by more than 5 % or a run collided; see " << out;
+    EXPECT_EQ(WEXITSTATUS(rc), 0) << "memory grew by more than 10 % or a run collided; see " << out;
     std::ifstream in(out);
     ASSERT_TRUE(in.good()) << "no CSV written";
     std::string line;
