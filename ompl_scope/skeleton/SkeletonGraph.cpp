@@ -75,9 +75,7 @@ namespace ompl_scope
     long SkeletonGraph::bucketKey(const Eigen::Vector3d &p) const
     {
         const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
-        const long x = (long)std::floor(q.x()) + 512, y = (long)std::floor(q.y()) + 512,
-                   z = (long)std::floor(q.z()) + 512;
-        return (z * 1024 + y) * 1024 + x;
+        return bucketKeyOf((long)std::floor(q.x()), (long)std::floor(q.y()), (long)std::floor(q.z()));
     }
 
     std::vector<int> SkeletonGraph::idsInBuckets(const Eigen::Vector3d &lo, const Eigen::Vector3d &hi) const
@@ -91,7 +89,7 @@ namespace ompl_scope
             for (long y = (long)std::floor(a.y()); y <= (long)std::floor(b.y()); ++y)
                 for (long x = (long)std::floor(a.x()); x <= (long)std::floor(b.x()); ++x)
                 {
-                    auto it = buckets_.find(((z + 512) * 1024 + (y + 512)) * 1024 + (x + 512));
+                    auto it = buckets_.find(bucketKeyOf(x, y, z));
                     if (it != buckets_.end())
                         ids.insert(ids.end(), it->second.begin(), it->second.end());
                 }
@@ -231,7 +229,7 @@ namespace ompl_scope
             for (long y = by - reach; y <= by + reach; ++y)
                 for (long x = bx - reach; x <= bx + reach; ++x)
                 {
-                    auto it = buckets_.find(((z + 512) * 1024 + (y + 512)) * 1024 + (x + 512));
+                    auto it = buckets_.find(bucketKeyOf(x, y, z));
                     if (it == buckets_.end())
                         continue;
                     for (int id : it->second)
