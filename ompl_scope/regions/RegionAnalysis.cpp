@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+#include <string>
+#include <tuple>
 
 namespace ompl_scope
 {
@@ -94,29 +97,56 @@ namespace ompl_scope
     {
         const int n = (int)in.size();
         RegionResult res;
-        // 2-D box of each node's valid probes: pairs whose boxes miss each other cannot intersect.
-        std::vector<Eigen::Vector4d> box(n);
-        for (int i = 0; i < n; ++i)
+        // Index of each node id (ids are skeleton ids: small and non-negative).
+        int maxId = cache != nullptr && !cache->nodes.empty() ? cache->nodes.back() : -1;
+        for (const RegionInput &r : in)
         {
-            box[i] = Eigen::Vector4d(1e18, 1e18, -1e18, -1e18);
-            for (const Probe &p : in[i].probes)
-                if (p.valid)
-                {
-                    box[i].head<2>() = box[i].head<2>().cwiseMin(p.a.cwiseMin(p.b));
-                    box[i].tail<2>() = box[i].tail<2>().cwiseMax(p.a.cwiseMax(p.b));
-                }
+            if (r.node < 0)
+                throw std::invalid_argument("analyzeRegions: negative node id " + std::to_string(r.node));
+            maxId = std::max(maxId, r.node);
         }
-        IntersectionCache next;
-        std::vector<std::vector<std::pair<int, int>>> inter(n);  // (j, C_ij), C_ij > 0
-        UnionFind uf(n);
+        std::vector<int> indexOf(maxId + 1, -1);
+        for (int i = 0; i < n; ++i)
+            indexOf[in[i].node] = i;
+        // A node keeps its cached box and pairs when its probes are the cached input's (not fresh,
+        // and in that input); the pairs of every other node are looked for and counted.
+        std::vector<char> known(n, 0);
+        std::vector<Eigen::Vector4d> box(n, Eigen::Vector4d(1e18, 1e18, -1e18, -1e18));
+        if (cache != nullptr)
+            for (std::size_t k = 0; k < cache->nodes.size(); ++k)
+            {
+                const int i = indexOf[cache->nodes[k]];
+                if (i >= 0 && !in[i].fresh)
+                {
+                    known[i] = 1;
+                    box[i] = cache->boxes[k];
+                }
+            }
+        // 2-D box of each node's valid probes: pairs whose boxes miss each other cannot intersect.
+        for (int i = 0; i < n; ++i)
+            if (!known[i])
+                for (const Probe &p : in[i].probes)
+                    if (p.valid)
+                    {
+                        box[i].head<2>() = box[i].head<2>().cwiseMin(p.a.cwiseMin(p.b));
+                        box[i].tail<2>() = box[i].tail<2>().cwiseMax(p.a.cwiseMax(p.b));
+                    }
+        // (i, j, C_ij) with i < j; C_ij < 0: still to count.
+        std::vector<std::tuple<int, int, int>> kept, found;
+        if (cache != nullptr)
+            for (const auto &[key, c] : cache->pairs)
+            {
+                const int i = indexOf[key >> 32], j = indexOf[(std::uint32_t)key];
+                if (i >= 0 && j >= 0 && known[i] && known[j])
+                    kept.emplace_back(std::min(i, j), std::max(i, j), c);
+            }
         // Sweep along x over the boxes sorted by their lower x: the overlapping pairs at the cost
-        // of the overlaps, then taken in (i, j) order, as a double loop would take them.
+        // of the overlaps (two known nodes' pairs are the kept ones).
         std::vector<int> order(n);
         for (int i = 0; i < n; ++i)
             order[i] = i;
         std::sort(order.begin(), order.end(),
                   [&](int a, int b) { return box[a].x() < box[b].x() || (box[a].x() == box[b].x() && a < b); });
-        std::vector<std::pair<int, int>> pairs;
         for (int p = 0; p < n; ++p)
         {
             const int i = order[p];
@@ -125,27 +155,31 @@ namespace ompl_scope
                 const int j = order[q];
                 if (box[j].x() > box[i].z())
                     break;
-                if (box[i].x() > box[j].z() || box[i].y() > box[j].w() || box[j].y() > box[i].w())
+                if ((known[i] && known[j]) || box[i].x() > box[j].z() || box[i].y() > box[j].w() ||
+                    box[j].y() > box[i].w())
                     continue;
-                pairs.emplace_back(std::min(i, j), std::max(i, j));
+                found.emplace_back(std::min(i, j), std::max(i, j), -1);
             }
         }
-        std::sort(pairs.begin(), pairs.end());
-        for (const auto &[i, j] : pairs)
+        // Taken in (i, j) order, as a double loop would take them (the union-find's roots follow it).
+        if (!std::is_sorted(kept.begin(), kept.end()))
+            std::sort(kept.begin(), kept.end());
+        std::sort(found.begin(), found.end());
+        std::vector<std::tuple<int, int, int>> pairs(kept.size() + found.size());
+        std::merge(kept.begin(), kept.end(), found.begin(), found.end(), pairs.begin());
+        std::vector<std::vector<std::pair<int, int>>> inter(n);  // (j, C_ij), C_ij > 0
+        UnionFind uf(n);
+        IntersectionCache next;
+        next.pairs.reserve(pairs.size());
+        for (auto &[i, j, c] : pairs)
         {
-            const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
-            const std::uint64_t key = ((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b;
-            int c = -1;
-            if (cache != nullptr && !in[i].fresh && !in[j].fresh)
-            {
-                auto it = cache->find(key);
-                if (it != cache->end())
-                    c = it->second;
-            }
             if (c < 0)
                 c = countIntersections(in[i].probes, in[j].probes);
             if (cache != nullptr)
-                next[key] = c;
+            {
+                const int a = std::min(in[i].node, in[j].node), b = std::max(in[i].node, in[j].node);
+                next.pairs.emplace_back(((std::uint64_t)(std::uint32_t)a << 32) | (std::uint32_t)b, c);
+            }
             if (c == 0)
                 continue;
             inter[i].emplace_back(j, c);
@@ -154,27 +188,41 @@ namespace ompl_scope
                 uf.unite(i, j);
         }
         if (cache != nullptr)
-            cache->swap(next);
-        // Regions: union-find roots, then k-means splits of the large ones.
-        std::map<int, std::vector<int>> byRoot;
+        {
+            if (!std::is_sorted(next.pairs.begin(), next.pairs.end()))
+                std::sort(next.pairs.begin(), next.pairs.end());
+            next.nodes.reserve(n);
+            next.boxes.reserve(n);
+            for (int id = 0; id <= maxId; ++id)
+                if (indexOf[id] >= 0)
+                {
+                    next.nodes.push_back(id);
+                    next.boxes.push_back(box[indexOf[id]]);
+                }
+            *cache = std::move(next);
+        }
+        // Regions: union-find roots in ascending order, then k-means splits of the large ones.
+        std::vector<std::vector<int>> byRoot(n);
         for (int i = 0; i < n; ++i)
             byRoot[uf.find(i)].push_back(i);
         std::vector<std::vector<int>> groups;
-        for (auto &kv : byRoot)
+        for (std::vector<int> &members : byRoot)
         {
-            if ((int)kv.second.size() <= config.T_size)
+            if (members.empty())
+                continue;
+            if ((int)members.size() <= config.T_size)
             {
-                groups.push_back(kv.second);
+                groups.push_back(std::move(members));
                 continue;
             }
             std::vector<Eigen::Vector3d> pts;
-            for (int i : kv.second)
+            for (int i : members)
                 pts.push_back(in[i].centroid);
-            const int k = (int)std::ceil((double)kv.second.size() / std::max(1, config.T_size));
+            const int k = (int)std::ceil((double)members.size() / std::max(1, config.T_size));
             const std::vector<int> lab = kMeans(pts, k);
             std::vector<std::vector<int>> parts(k);
             for (std::size_t q = 0; q < lab.size(); ++q)
-                parts[lab[q]].push_back(kv.second[q]);
+                parts[lab[q]].push_back(members[q]);
             for (auto &p : parts)
                 if (!p.empty())
                     groups.push_back(p);

@@ -6,7 +6,6 @@
 #include <cstdint>
 #include <functional>
 #include <map>
-#include <unordered_map>
 #include <vector>
 
 namespace ompl_scope
@@ -31,7 +30,7 @@ namespace ompl_scope
     /** \brief One activated node as the analysis sees it. */
     struct RegionInput
     {
-        /** \brief Skeleton node id. */
+        /** \brief Skeleton node id (non-negative). */
         int node{-1};
         /** \brief Centroid of its frontier (probe origin, k-means point). */
         Eigen::Vector3d centroid{0, 0, 0};
@@ -42,8 +41,28 @@ namespace ompl_scope
         bool fresh{true};
     };
 
-    /** \brief C_ij of the previous iteration, keyed by the node-id pair. */
-    using IntersectionCache = std::unordered_map<std::uint64_t, int>;
+    /** \brief What analyzeRegions keeps between calls: the node ids of its input and C_ij of every
+        pair whose probe boxes overlapped, keyed by the node-id pair. A pair of nodes that are not
+        fresh and were in the last input keeps both its overlap and its C_ij, so only the pairs of
+        fresh nodes are looked for and counted again. */
+    struct IntersectionCache
+    {
+        /** \brief Node ids of the last input, ascending. */
+        std::vector<int> nodes;
+        /** \brief 2-D box (min x, min y, max x, max y) of each node's valid probes, as nodes. */
+        std::vector<Eigen::Vector4d> boxes;
+        /** \brief (node-id pair key, C_ij) of its overlapping pairs, ascending by key. */
+        std::vector<std::pair<std::uint64_t, int>> pairs;
+        /** \brief True when nothing is kept. */
+        bool empty() const { return nodes.empty() && pairs.empty(); }
+        /** \brief Forgets everything. */
+        void clear()
+        {
+            nodes.clear();
+            boxes.clear();
+            pairs.clear();
+        }
+    };
 
     /** \brief One region. */
     struct Region
@@ -95,7 +114,9 @@ namespace ompl_scope
     /** \brief Algorithm 1 on the activated nodes: C_ij, strong connections (C_ij >= N_thr and
         dskel(i, j) < D_prox), union-find, k-means of regions larger than T_size, S_iso. dskel(a, b)
         takes skeleton node ids. Pairs whose probes cannot meet (centroids farther apart than
-        2 (d_init + D_max)) are skipped. */
+        2 (d_init + D_max)) are skipped. With a cache, the pairs of two nodes that are not fresh
+        and were in the cache's input are taken from it (their probes, hence their boxes and C_ij,
+        are the same): the result equals an analysis without the cache. */
     RegionResult analyzeRegions(const std::vector<RegionInput> &inputs, const std::function<double(int, int)> &dskel,
                                 const RegionConfig &config, IntersectionCache *cache = nullptr);
 }  // namespace ompl_scope

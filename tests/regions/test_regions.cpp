@@ -210,4 +210,20 @@ TEST(Regions, PairCacheGivesTheSameRegionsAsFreshAnalyses)
         EXPECT_GE(cached.regions.size(), 8u);  // 30 nodes in groups of at most 4
         EXPECT_FALSE(pairs.empty());
     }
+    // A node absent from the last call comes back marked as not fresh (with the probes it had
+    // before): the cache holds none of its pairs, so they must be looked for as a fresh node's.
+    std::vector<RegionInput> without = chain(0.0);
+    without.erase(without.begin() + 12);
+    for (RegionInput &r : without)
+        r.fresh = false;
+    same(analyzeRegions(without, dskel, c, &pairs), analyzeRegions(without, dskel, c));
+    std::vector<RegionInput> back = chain(0.0);
+    for (RegionInput &r : back)
+        r.fresh = false;
+    const RegionResult cached = analyzeRegions(back, dskel, c, &pairs);
+    const RegionResult fresh = analyzeRegions(back, dskel, c);
+    same(cached, fresh);
+    EXPECT_EQ(cached.regionOf.count(112), 1u);
+    ASSERT_EQ(pairs.nodes.size(), 30u);
+    EXPECT_EQ(pairs.nodes.front(), 100);
 }

@@ -150,20 +150,22 @@ namespace ompl_scope
         const double reach = reg_.probe.d_init + reg_.probe.D_max + g.res;
         std::vector<RegionInput> in;
         in.reserve(activated.size());
+        auto it = probeCache_.begin();  // activated and the cache ascend: one walk finds every node
         for (int id : activated)
         {
             RegionInput r;
             r.node = id;
             r.centroid = assign_->nodes()[id].centroid();
-            auto it = probeCache_.find(id);
+            while (it != probeCache_.end() && it->node < id)
+                ++it;
             const Eigen::Vector3d lo = r.centroid - Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
             const Eigen::Vector3d hi = r.centroid + Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
             const bool touched = !ctx.changes.box.empty() && (hi.array() >= changed.min.array()).all() &&
                                  (lo.array() <= changed.max.array()).all();
             // Probes only change when the map in their reach or their origin changed.
-            if (it != probeCache_.end() && !touched && (it->second.first - r.centroid).norm() < 1e-6)
+            if (it != probeCache_.end() && it->node == id && !touched && (it->centroid - r.centroid).norm() < 1e-6)
             {
-                r.probes = std::move(it->second.second);  // the cache is rebuilt from in below
+                r.probes = std::move(it->probes);  // the cache is rebuilt from in below
                 r.fresh = false;
             }
             else
@@ -173,23 +175,31 @@ namespace ompl_scope
         // d_skel between activated nodes, from Dijkstra searches bounded by D_prox (one per source,
         // each costing the few nodes within D_prox, not the graph's size), kept while the graph
         // within D_prox of the source stands (forgetSearchesNear).
+        // The pairs come in (i, j) order: the last source's search is at hand for the next pairs.
+        int lastSource = -1;
+        const std::vector<std::pair<int, double>> *lastNear = nullptr;
         auto dskel = [&](int a, int b)
         {
-            auto it = dskelCache_.find(a);
-            if (it == dskelCache_.end())
-                it = dskelCache_
-                         .emplace(a, std::make_pair(graph_->nodes()[a].position,
-                                                    graph_->boundedSearch(a, reg_.D_prox, searchScratch_)))
-                         .first;
-            const auto &near = it->second.second;
+            if (a != lastSource)
+            {
+                auto it = dskelCache_.find(a);
+                if (it == dskelCache_.end())
+                    it = dskelCache_
+                             .emplace(a, std::make_pair(graph_->nodes()[a].position,
+                                                        graph_->boundedSearch(a, reg_.D_prox, searchScratch_)))
+                             .first;
+                lastSource = a;
+                lastNear = &it->second.second;
+            }
+            const auto &near = *lastNear;
             const auto at = std::lower_bound(near.begin(), near.end(), std::make_pair(b, -SkeletonGraph::kInf));
             return at != near.end() && at->first == b ? at->second : SkeletonGraph::kInf;
         };
         regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
-        // The probes move into the cache (activated is ascending: each insertion at the end).
+        // The probes move into the cache, in the ascending order of activated.
         probeCache_.clear();
         for (RegionInput &r : in)
-            probeCache_.emplace_hint(probeCache_.end(), r.node, std::make_pair(r.centroid, std::move(r.probes)));
+            probeCache_.push_back(CachedProbes{r.node, r.centroid, std::move(r.probes)});
     }
 
     void ScopePlanner::forgetSearchesNear(const std::vector<Eigen::Vector3d> &touched)

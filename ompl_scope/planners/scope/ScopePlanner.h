@@ -277,7 +277,14 @@ namespace ompl_scope
         std::unique_ptr<SkeletonGraph> graph_;
         std::unique_ptr<FrontierAssignment> assign_;
         RegionResult regions_;
-        std::map<int, std::pair<Eigen::Vector3d, std::vector<Probe>>> probeCache_;
+        // Probes of the last analysis's nodes, ascending by node id: the centroid they were cast from.
+        struct CachedProbes
+        {
+            int node;
+            Eigen::Vector3d centroid;
+            std::vector<Probe> probes;
+        };
+        std::vector<CachedProbes> probeCache_;
         IntersectionCache pairCache_;
         SearchScratch searchScratch_;  // marks of the region analysis's bounded searches
         // Bounded searches by source node: its position and the nodes within D_prox with d_skel.
