@@ -133,6 +133,12 @@ namespace ompl_scope
             (and their paths) are search()'s, other nodes' may be larger or infinite. */
         GraphSearch searchUntilSettled(const std::vector<std::pair<int, double>> &sources,
                                        const std::vector<int> &targets) const;
+        /** \brief Least d_skel between the node groups: out[i][j] (j > i) is the least search()
+            distance from the nodes of group i to a node of group j (kInf when none is reachable).
+            One search per group over a compact copy of the graph (edge lengths computed once), each
+            stopped once every later group has a settled node: nodes are settled in non-decreasing
+            distance, so that first one holds the group's least distance. Rows of j <= i are empty. */
+        std::vector<std::vector<double>> groupDistances(const std::vector<std::vector<int>> &groups) const;
         /** \brief The nodes within maxDist of source along the graph, as (id, d_skel) sorted by id:
             the distances search({{source, 0}}, maxDist) gives them, at the cost of the nodes it
             visits (scratch carries the marks between calls). */

@@ -86,6 +86,92 @@ namespace ompl_scope
         return r;
     }
 
+    std::vector<std::vector<double>> SkeletonGraph::groupDistances(const std::vector<std::vector<int>> &groups) const
+    {
+        const int g = (int)groups.size();
+        std::vector<std::vector<double>> out(g);
+        if (g < 2)
+            return out;
+        // Compact adjacency of the live nodes: offsets, neighbours and the lengths search() adds.
+        const int n = (int)nodes_.size();
+        std::vector<int> first(n + 1, 0), to;
+        std::vector<double> len;
+        for (int u = 0; u < n; ++u)
+        {
+            if (nodes_[u].alive)
+                for (int v : nodes_[u].adj)
+                {
+                    to.push_back(v);
+                    len.push_back((nodes_[v].position - nodes_[u].position).norm());
+                }
+            first[u + 1] = (int)to.size();
+        }
+        std::vector<int> groupOf(n, -1);
+        for (int k = 0; k < g; ++k)
+            for (int t : groups[k])
+                if (t >= 0 && t < n && nodes_[t].alive)
+                    groupOf[t] = k;
+        std::vector<double> dist(n, kInf);
+        std::vector<int> seen;  // nodes whose dist was set: reset after each search
+        using Item = std::pair<double, int>;
+        std::vector<Item> heap;
+        for (int i = 0; i + 1 < g; ++i)
+        {
+            out[i].assign(g, kInf);
+            // Later groups with a live node, still without a settled one.
+            std::vector<char> pending(g, 0);
+            int left = 0;
+            for (int k = i + 1; k < g; ++k)
+                for (int t : groups[k])
+                    if (t >= 0 && t < n && nodes_[t].alive && groupOf[t] == k)
+                    {
+                        left += pending[k] ? 0 : 1;
+                        pending[k] = 1;
+                    }
+            heap.clear();
+            for (int sNode : groups[i])
+                if (sNode >= 0 && sNode < n && nodes_[sNode].alive && 0.0 < dist[sNode])
+                {
+                    dist[sNode] = 0.0;
+                    seen.push_back(sNode);
+                    heap.emplace_back(0.0, sNode);
+                    std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+                }
+            while (left > 0 && !heap.empty())
+            {
+                std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
+                const auto [d, u] = heap.back();
+                heap.pop_back();
+                if (d > dist[u])
+                    continue;
+                const int k = groupOf[u];
+                if (k > i && pending[k])
+                {
+                    pending[k] = 0;
+                    out[i][k] = d;
+                    --left;
+                }
+                for (int e = first[u]; e < first[u + 1]; ++e)
+                {
+                    const int v = to[e];
+                    const double nd = d + len[e];
+                    if (nd < dist[v])
+                    {
+                        if (dist[v] == kInf)
+                            seen.push_back(v);
+                        dist[v] = nd;
+                        heap.emplace_back(nd, v);
+                        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+                    }
+                }
+            }
+            for (int v : seen)
+                dist[v] = kInf;
+            seen.clear();
+        }
+        return out;
+    }
+
     std::vector<std::pair<int, double>> SkeletonGraph::boundedSearch(int source, double maxDist,
                                                                      SearchScratch &scratch) const
     {

@@ -100,6 +100,15 @@ namespace
         SkeletonGraph graph{
             source, [this](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return field.segFree(a, b); }, cfg()};
         TJunctionGraph() { graph.rebuild(); }
+        // Ids of the live nodes, ascending.
+        std::vector<int> aliveIds() const
+        {
+            std::vector<int> ids;
+            for (int i = 0; i < (int)graph.nodes().size(); ++i)
+                if (graph.nodes()[i].alive)
+                    ids.push_back(i);
+            return ids;
+        }
     };
 }  // namespace
 
@@ -300,10 +309,7 @@ TEST(SkeletonGraph, SearchUntilSettledGivesTheTargetsFullDistances)
     // full search's, and with only near targets the search stops before the far nodes.
     const TJunctionGraph t;
     const SkeletonGraph &g = t.graph;
-    std::vector<int> alive;
-    for (int i = 0; i < (int)g.nodes().size(); ++i)
-        if (g.nodes()[i].alive)
-            alive.push_back(i);
+    const std::vector<int> alive = t.aliveIds();
     ASSERT_GE(alive.size(), 8u);
     const int west =
         *std::min_element(alive.begin(), alive.end(),
@@ -324,4 +330,38 @@ TEST(SkeletonGraph, SearchUntilSettledGivesTheTargetsFullDistances)
     }
     // Stopped early: the farthest node is not reached when only the near ones are asked for.
     EXPECT_EQ(g.searchUntilSettled({{west, 0.0}}, near).dist[byDist.back()], SkeletonGraph::kInf);
+}
+
+TEST(SkeletonGraph, GroupDistancesAreTheLeastFullSearchDistances)
+{
+    // Groups of nodes on the T junction, one of them with a dead id: every entry is the least
+    // distance search() gives from one group's nodes to the other's.
+    const TJunctionGraph t;
+    const SkeletonGraph &g = t.graph;
+    const std::vector<int> alive = t.aliveIds();
+    ASSERT_GE(alive.size(), 8u);
+    const int m = (int)alive.size();
+    const std::vector<std::vector<int>> groups{{alive[0], alive[m - 1]},
+                                               {alive[m / 2]},
+                                               {alive[1], alive[m / 3], alive[m - 2]},
+                                               {alive[2 * m / 3], (int)g.nodes().size() + 5}};
+    const std::vector<std::vector<double>> d = g.groupDistances(groups);
+    ASSERT_EQ(d.size(), groups.size());
+    EXPECT_TRUE(d.back().empty());
+    for (std::size_t i = 0; i + 1 < groups.size(); ++i)
+    {
+        std::vector<std::pair<int, double>> src;
+        for (int id : groups[i])
+            src.emplace_back(id, 0.0);
+        const GraphSearch full = g.search(src);
+        for (std::size_t j = i + 1; j < groups.size(); ++j)
+        {
+            double least = SkeletonGraph::kInf;
+            for (int id : groups[j])
+                if (id < (int)full.dist.size())
+                    least = std::min(least, full.dist[id]);
+            EXPECT_EQ(d[i][j], least) << "groups " << i << ", " << j;
+            EXPECT_LT(d[i][j], SkeletonGraph::kInf);
+        }
+    }
 }

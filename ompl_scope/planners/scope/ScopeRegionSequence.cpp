@@ -30,23 +30,14 @@ namespace ompl_scope
             const double c = minOver(gs.dist, regs[j - 1]);
             C(0, j) = C(j, 0) = c < inf ? c : big;
         }
+        // C_ij = min over node pairs of d_skel (the last region's row is the others').
+        const std::vector<std::vector<double>> between = graph.groupDistances(regs);
         for (int i = 1; i + 1 < n; ++i)
-        {
-            // C_ij = min over node pairs of d_skel: one multi-source search per region, until the
-            // nodes of the regions after it are settled (the last region's row is the others').
-            std::vector<std::pair<int, double>> src;
-            for (int id : regs[i - 1])
-                src.emplace_back(id, 0.0);
-            std::vector<int> later;
-            for (int j = i + 1; j < n; ++j)
-                later.insert(later.end(), regs[j - 1].begin(), regs[j - 1].end());
-            const GraphSearch si = graph.searchUntilSettled(src, later);
             for (int j = i + 1; j < n; ++j)
             {
-                const double c = minOver(si.dist, regs[j - 1]);
+                const double c = between[i - 1][j - 1];
                 C(i, j) = C(j, i) = c < inf ? c : big;
             }
-        }
         const tsp::Tour tour = tsp::solveOpenPath(C, 0);
         if (tour.order.size() < 2)
             return {-1, -1};
