@@ -3,6 +3,7 @@
 #include "ompl_scope/world/Raycast.h"
 
 #include <algorithm>
+#include <cmath>
 #include <unordered_set>
 
 namespace ompl_scope
@@ -23,32 +24,58 @@ namespace ompl_scope
         // Nodes near the cluster once; each sample takes the nearest one that sees it.
         const double ext = (map_.geometry().center(c.box.max) - map_.geometry().center(c.box.min)).norm() * 0.5;
         const std::vector<int> near = graph.within(c.mean, 2.0 * range_ + ext);
+        std::vector<Eigen::Vector3d> at(near.size());
+        for (std::size_t k = 0; k < near.size(); ++k)
+            at[k] = graph.nodes()[near[k]].position;
+        // Beyond this squared distance a node is surely farther than twice the range (its
+        // square root is not needed to tell).
+        const double far2 = 4.0 * range_ * range_ * (1.0 + 1e-9);
         std::vector<std::pair<double, int>> order;
         for (std::size_t s = 0; s < c.samples.size(); ++s)
         {
             const Eigen::Vector3d &p = c.samples[s];
-            // Only the nodes within range are tried in (distance, id) order, so only they are
-            // sorted; the fallback is the least (distance, id) within twice the range.
+            // Only the nodes within range are tried in (distance, id) order; the fallback is the
+            // least (distance, id) within twice the range.
             order.clear();
             std::pair<double, int> nearest(0.0, -1);
-            for (int id : near)
+            for (std::size_t k = 0; k < near.size(); ++k)
             {
-                const double d = (graph.nodes()[id].position - p).norm();
+                const double sq = (at[k] - p).squaredNorm();
+                if (sq > far2)
+                    continue;
+                const double d = std::sqrt(sq);
                 if (!(d <= 2.0 * range_))
                     continue;
-                const std::pair<double, int> o(d, id);
+                const std::pair<double, int> o(d, near[k]);
                 if (nearest.second < 0 || o < nearest)
                     nearest = o;
                 if (d <= range_)
                     order.push_back(o);
             }
-            std::sort(order.begin(), order.end());
-            for (const auto &o : order)
-                if (sees(graph.nodes()[o.second].position, p))
+            // The nearest usually sees the sample: pick the least remaining one at a time (a scan
+            // instead of a sort) and sort only what is left after a few that do not.
+            for (int tries = 0; !order.empty(); ++tries)
+            {
+                if (tries == 4)
                 {
-                    e.node[s] = o.second;
+                    std::sort(order.begin(), order.end());
+                    for (const auto &o : order)
+                        if (sees(graph.nodes()[o.second].position, p))
+                        {
+                            e.node[s] = o.second;
+                            break;
+                        }
                     break;
                 }
+                const auto least = std::min_element(order.begin(), order.end());
+                if (sees(graph.nodes()[least->second].position, p))
+                {
+                    e.node[s] = least->second;
+                    break;
+                }
+                *least = order.back();
+                order.pop_back();
+            }
             if (e.node[s] < 0)
                 e.node[s] = nearest.second;
             e.stamp[s] = e.node[s] >= 0 ? graph.nodes()[e.node[s]].stamp : 0;
