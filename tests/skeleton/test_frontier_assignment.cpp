@@ -1,6 +1,6 @@
 // FrontierAssignment on a real pipeline (depth camera, map, frontier stage, ESDF, skeleton graph):
 // the node aggregates it keeps incrementally equal, bit for bit, those summed again over every
-// cluster, frame after frame.
+// cluster, frame after frame, and a fresh assignment follows the nearest-seeing-node rule.
 #include "ompl_scope/skeleton/FrontierAssignment.h"
 
 #include "ompl_scope/mapping/Esdf.h"
@@ -10,6 +10,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <string>
@@ -38,6 +39,49 @@ namespace
             EXPECT_EQ(a[n].sum.z(), b[n].sum.z()) << what << ", node " << n;
             EXPECT_EQ(a[n].clusters, b[n].clusters) << what << ", node " << n;
         }
+    }
+    // The rule written out plainly: each sample of every cluster with a viewpoint goes to the
+    // nearest (distance, id) node within range that sees it, else to the nearest within twice the
+    // range, among the live nodes near the cluster; per-node counts and clusters of that.
+    std::vector<NodeFrontier> byTheRule(const SkeletonGraph &graph, const FrontierManager &frontier,
+                                        const FrontierAssignment &assign, const GridGeometry &g, double range)
+    {
+        std::vector<NodeFrontier> out(graph.nodes().size());
+        std::vector<const FrontierCluster *> clusters;
+        for (const FrontierCluster &c : frontier.clusters())
+            if (!c.viewpoints.empty())
+                clusters.push_back(&c);
+        std::sort(clusters.begin(), clusters.end(), [](auto *a, auto *b) { return a->id < b->id; });
+        for (const FrontierCluster *c : clusters)
+        {
+            const double reach = 2.0 * range + (g.center(c->box.max) - g.center(c->box.min)).norm() * 0.5;
+            for (const Eigen::Vector3d &p : c->samples)
+            {
+                std::vector<std::pair<double, int>> order;
+                for (int id = 0; id < (int)graph.nodes().size(); ++id)
+                {
+                    const SkeletonNode &n = graph.nodes()[id];
+                    const double d = (n.position - p).norm();
+                    if (n.alive && (n.position - c->mean).norm() <= reach && d <= 2.0 * range)
+                        order.emplace_back(d, id);
+                }
+                std::sort(order.begin(), order.end());
+                int pick = order.empty() ? -1 : order.front().second;
+                for (const auto &o : order)
+                    if (o.first <= range && assign.sees(graph.nodes()[o.second].position, p))
+                    {
+                        pick = o.second;
+                        break;
+                    }
+                if (pick < 0)
+                    continue;
+                ++out[pick].count;
+                if (out[pick].clusters.empty() || out[pick].clusters.back().first != c->id)
+                    out[pick].clusters.emplace_back(c->id, 0);
+                ++out[pick].clusters.back().second;
+            }
+        }
+        return out;
     }
 }  // namespace
 
@@ -107,4 +151,16 @@ TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
     EXPECT_GT(recomputedTotal, (int)poses.size());
     EXPECT_GT(droppedNodes, 0);
     EXPECT_GE(maxActivated, 3);
+    // A fresh assignment of the final frontier follows the rule sample by sample.
+    FrontierAssignment fresh(map, 2.5);
+    fresh.update(graph, frontier);
+    const std::vector<NodeFrontier> rule = byTheRule(graph, frontier, fresh, g, 2.5);
+    int assigned = 0;
+    for (std::size_t n = 0; n < rule.size(); ++n)
+    {
+        EXPECT_EQ(fresh.nodes()[n].count, rule[n].count) << "node " << n;
+        EXPECT_EQ(fresh.nodes()[n].clusters, rule[n].clusters) << "node " << n;
+        assigned += rule[n].count;
+    }
+    EXPECT_GT(assigned, 50);
 }
