@@ -64,12 +64,17 @@ namespace ompl_scope
 
         const double h = params_.step, w = params_.heuristic_weight;
         auto pos = [&](const Eigen::Vector3i &c) -> Eigen::Vector3d { return start + h * c.cast<double>(); };
+        // The 26 lattice steps and their lengths (each the same product as computed per edge).
         std::vector<Eigen::Vector3i> nbrs;
+        std::vector<double> stepLen;
         for (int dx = -1; dx <= 1; ++dx)
             for (int dy = -1; dy <= 1; ++dy)
                 for (int dz = -1; dz <= 1; ++dz)
                     if (dx || dy || dz)
+                    {
                         nbrs.emplace_back(dx, dy, dz);
+                        stepLen.push_back(h * nbrs.back().cast<double>().norm());
+                    }
 
         std::unordered_map<std::int64_t, Node> nodes;
         nodes.reserve(4096);
@@ -104,11 +109,11 @@ namespace ompl_scope
             }
             const Eigen::Vector3i nc = n.c;
             const double ng = n.g;
-            for (const Eigen::Vector3i &d : nbrs)
+            for (std::size_t j = 0; j < nbrs.size(); ++j)
             {
-                const Eigen::Vector3i c = nc + d;
+                const Eigen::Vector3i c = nc + nbrs[j];
                 const std::int64_t k = key(c);
-                const double g = ng + h * d.cast<double>().norm();
+                const double g = ng + stepLen[j];
                 auto it = nodes.find(k);
                 if (it != nodes.end() && (it->second.closed || it->second.g <= g))
                     continue;
