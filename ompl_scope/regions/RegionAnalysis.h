@@ -49,7 +49,7 @@ namespace ompl_scope
     {
         /** \brief Node ids of the last input, ascending. */
         std::vector<int> nodes;
-        /** \brief 2-D box (min x, min y, max x, max y) of each node's valid probes, as nodes. */
+        /** \brief 2-D box (min x, min y, max x, max y) of the valid probes of each of nodes. */
         std::vector<Eigen::Vector4d> boxes;
         /** \brief (node-id pair key, C_ij) of its overlapping pairs, ascending by key. */
         std::vector<std::pair<std::uint64_t, int>> pairs;

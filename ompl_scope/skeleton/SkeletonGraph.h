@@ -137,7 +137,9 @@ namespace ompl_scope
             distance from the nodes of group i to a node of group j (kInf when none is reachable).
             One search per group over a compact copy of the graph (edge lengths computed once), each
             stopped once every later group has a settled node: nodes are settled in non-decreasing
-            distance, so that first one holds the group's least distance. Rows of j <= i are empty. */
+            distance, so that first one holds the group's least distance. Entries j <= i are kInf
+            and the last row is empty. The groups must be disjoint (a node counts for the last
+            group that holds it). */
         std::vector<std::vector<double>> groupDistances(const std::vector<std::vector<int>> &groups) const;
         /** \brief The nodes within maxDist of source along the graph, as (id, d_skel) sorted by id:
             the distances search({{source, 0}}, maxDist) gives them, at the cost of the nodes it
