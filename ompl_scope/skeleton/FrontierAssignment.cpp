@@ -52,29 +52,19 @@ namespace ompl_scope
                 if (d <= range_)
                     order.push_back(o);
             }
-            // The nearest usually sees the sample: pick the least remaining one at a time (a scan
-            // instead of a sort) and sort only what is left after a few that do not.
-            for (int tries = 0; !order.empty(); ++tries)
+            // The nearest usually sees the sample: the least untried node is found by a scan, and
+            // what is left after four that do not is sorted once and tried in order.
+            for (std::size_t k = 0; k < order.size(); ++k)
             {
-                if (tries == 4)
+                if (k == 4)
+                    std::sort(order.begin() + k, order.end());
+                if (k < 4)
+                    std::iter_swap(order.begin() + k, std::min_element(order.begin() + k, order.end()));
+                if (sees(graph.nodes()[order[k].second].position, p))
                 {
-                    std::sort(order.begin(), order.end());
-                    for (const auto &o : order)
-                        if (sees(graph.nodes()[o.second].position, p))
-                        {
-                            e.node[s] = o.second;
-                            break;
-                        }
+                    e.node[s] = order[k].second;
                     break;
                 }
-                const auto least = std::min_element(order.begin(), order.end());
-                if (sees(graph.nodes()[least->second].position, p))
-                {
-                    e.node[s] = least->second;
-                    break;
-                }
-                *least = order.back();
-                order.pop_back();
             }
             if (e.node[s] < 0)
                 e.node[s] = nearest.second;

@@ -111,6 +111,11 @@ namespace ompl_scope
             for (int t : groups[k])
                 if (t >= 0 && t < n && nodes_[t].alive)
                     groupOf[t] = k;
+        // Groups with a live node of their own: the others cannot be reached and are not waited for.
+        std::vector<char> live(g, 0);
+        for (int u = 0; u < n; ++u)
+            if (groupOf[u] >= 0)
+                live[groupOf[u]] = 1;
         std::vector<double> dist(n, kInf);
         std::vector<int> seen;  // nodes whose dist was set: reset after each search
         using Item = std::pair<double, int>;
@@ -118,16 +123,10 @@ namespace ompl_scope
         for (int i = 0; i + 1 < g; ++i)
         {
             out[i].assign(g, kInf);
-            // Later groups with a live node, still without a settled one.
-            std::vector<char> pending(g, 0);
-            int left = 0;
-            for (int k = i + 1; k < g; ++k)
-                for (int t : groups[k])
-                    if (t >= 0 && t < n && nodes_[t].alive && groupOf[t] == k)
-                    {
-                        left += pending[k] ? 0 : 1;
-                        pending[k] = 1;
-                    }
+            // Later groups still without a settled node.
+            std::vector<char> pending(live.begin(), live.end());
+            std::fill(pending.begin(), pending.begin() + i + 1, 0);
+            int left = (int)std::count(pending.begin(), pending.end(), 1);
             heap.clear();
             for (int sNode : groups[i])
                 if (sNode >= 0 && sNode < n && nodes_[sNode].alive && 0.0 < dist[sNode])
