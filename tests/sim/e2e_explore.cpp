@@ -13,6 +13,8 @@
 #include <sstream>
 #include <string>
 
+#include <unistd.h>
+
 namespace fs = std::filesystem;
 
 namespace
@@ -29,7 +31,11 @@ namespace
 
     ToolRun explore(const std::string &args)
     {
-        const std::string errFile = fs::temp_directory_path() / ("explore_err_" + std::to_string(std::rand()));
+        // One file per process and call: ctest runs this binary's tests side by side, and an
+        // unseeded rand() gives every process the same name.
+        static int calls = 0;
+        const std::string errFile =
+            fs::temp_directory_path() / ("explore_err_" + std::to_string(getpid()) + "_" + std::to_string(calls++));
         const int rc = std::system((kExe + " " + args + " > /dev/null 2> " + errFile).c_str());
         std::ifstream in(errFile);
         std::stringstream ss;
