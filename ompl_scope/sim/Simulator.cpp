@@ -179,41 +179,13 @@ namespace ompl_scope
         const auto tMap = Clock::now();
         const MapUpdate &upd = map_->integrate(frame);
         const double integrateMs = msSince(tMap);
-        double mirrorMs = 0.0, esdfMs = 0.0;
-        auto mirrorAndFrontier = [&]
-        {
-            const auto t0 = Clock::now();
-            mirror_->apply(upd);
-            mirrorMs = msSince(t0);
-            const auto t1 = Clock::now();
-            frontier_->update(upd);
-            st.frontierMs = msSince(t1);
-        };
-        const bool withEsdf = esdf_ && planner.needsEsdf();
-        auto esdf = [&]
-        {
-            const auto t0 = Clock::now();
-            const Eigen::Vector3d r = Eigen::Vector3d::Constant(problem_.sensor.range);
-            esdf_->setFocus(CellBox{map_->geometry().cellOf(s.p - r), map_->geometry().cellOf(s.p + r)});
-            esdf_->update(upd);
-            esdfMs = msSince(t0);
-        };
-        // The ESDF and the mirror + frontier read the map and write only their own state: with a
-        // second thread they run side by side (each stage's time is then its own thread's).
-        if (withEsdf && workers_ && workers_->size() >= 2)
-            workers_->parallelFor(2,
-                                  [&](unsigned, std::size_t b, std::size_t e)
-                                  {
-                                      for (std::size_t k = b; k < e; ++k)
-                                          k == 0 ? mirrorAndFrontier() : esdf();
-                                  });
-        else
-        {
-            if (withEsdf)
-                esdf();
-            mirrorAndFrontier();
-        }
-        st.mappingMs = integrateMs + mirrorMs + esdfMs;
+        const auto t0 = Clock::now();
+        mirror_->apply(upd);
+        const double mirrorMs = msSince(t0);
+        const auto t1 = Clock::now();
+        frontier_->update(upd);
+        st.frontierMs = msSince(t1);
+        st.mappingMs = integrateMs + mirrorMs;
         res.perception_ms["mapping"] += st.mappingMs;
         res.perception_ms["frontier"] += st.frontierMs;
         appendUpdate(st.pending, upd);
@@ -265,6 +237,19 @@ namespace ompl_scope
     Simulator::Answer Simulator::ask(RunState &st, ExplorationPlanner &planner)
     {
         ExplorationResult &res = st.res;
+        if (esdf_ && planner.needsEsdf() && !st.pending.changed.empty())
+        {
+            // Only the planner reads the field, so it takes the frames since the last call in one
+            // update: DynamicEDT3D's waves then cross the overlap of consecutive frames' changes
+            // once instead of once per frame. It is mapping time, which planning time excludes.
+            const auto t0 = Clock::now();
+            const Eigen::Vector3d p = st.flight.at(st.t).p, r = Eigen::Vector3d::Constant(problem_.sensor.range);
+            esdf_->setFocus(CellBox{map_->geometry().cellOf(p - r), map_->geometry().cellOf(p + r)});
+            esdf_->update(st.pending);
+            const double ms = msSince(t0);
+            st.mappingMs += ms;
+            res.perception_ms["mapping"] += ms;
+        }
         Answer a;
         const double fixedCharge =
             options_.deterministic_charge_s *
@@ -482,8 +467,6 @@ namespace ompl_scope
         initialObservation();
         st.pending = map_->commit();
         mirror_->apply(st.pending);
-        if (esdf_ && planner.needsEsdf())
-            esdf_->update(st.pending);
         frontier_->update(st.pending);
         st.flight.cur = hoverAt(problem_.start, problem_.start_yaw);
 

@@ -155,8 +155,7 @@ TEST(Explore, DeterministicModeRepeatsExactly)
     EXPECT_EQ(jsonString(slurp(a / "summary.json"), "terminated_by"), "time_limit");
 }
 
-// The thread count changes no result: with two threads SCOPE's ESDF runs beside the mirror and
-// frontier updates, and the camera and map split their loops.
+// The thread count changes no result: with two threads the camera and the map split their loops.
 TEST(Explore, ScopeFliesTheSameWithOneAndTwoThreads)
 {
     const fs::path a = freshDir("threads_1"), b = freshDir("threads_2");

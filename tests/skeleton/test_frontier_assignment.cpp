@@ -6,6 +6,7 @@
 #include "ompl_scope/mapping/Esdf.h"
 #include "ompl_scope/sensing/DepthCamera.h"
 #include "ompl_scope/skeleton/DistanceSource.h"
+#include "tests/util/SmallCamera.h"
 #include "tests/util/WalledTruth.h"
 
 #include <gtest/gtest.h>
@@ -90,13 +91,7 @@ TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
     const TruthGrid truth = twoRooms();
     const GridGeometry &g = truth.geometry();
     ExplorationMap map(g, kBounds);
-    SensorConfig sc;
-    sc.hfov_deg = 90;
-    sc.vfov_deg = 60;
-    sc.range = 3.0;
-    sc.width = 64;
-    sc.height = 48;
-    DepthCamera cam(sc);
+    DepthCamera cam(fixtures::smallCamera());
     FrontierConfig fc;
     fc.min_cluster_size = 20;
     FrontierManager frontier(map, cam, 0.2, fc);
