@@ -374,6 +374,7 @@ namespace ompl_scope
         if (std::abs(mid - c.mean.z()) > 0.4)
             heights.push_back(mid);
         const double dphi = config_.vp_dphi_deg * M_PI / 180.0;
+        std::vector<Eigen::Vector3d> candidates;
         auto ring = [&](double z0)
         {
             const double z = std::clamp(z0, mb.min.z() + clear, mb.max.z() - clear);
@@ -385,16 +386,36 @@ namespace ompl_scope
                 for (double phi = 0; phi < 2 * M_PI - 1e-9; phi += dphi)
                 {
                     const Eigen::Vector3d p(c.mean.x() + r * std::cos(phi), c.mean.y() + r * std::sin(phi), z);
-                    if (!mb.contains(p) || !map_.sphereFree(p, clear))
-                        continue;
-                    Viewpoint v;
-                    v.position = p;
-                    v.yaw = facingYaw(p, c.samples);
-                    v.gain = visibleCount(p, v.yaw, c.samples);
-                    if (v.gain >= minVis)
-                        c.viewpoints.push_back(v);
+                    if (mb.contains(p))
+                        candidates.push_back(p);
                 }
             }
+            // Each candidate is judged on its own (clearance, heading, samples in view), so the
+            // threads take every size()-th one (neighbouring candidates cost alike) and the kept
+            // ones are appended in candidate order.
+            std::vector<Viewpoint> judged(candidates.size());
+            auto judge = [&](unsigned part, std::size_t, std::size_t)
+            {
+                const unsigned parts = workers_ ? workers_->size() : 1;
+                for (std::size_t k = part; k < candidates.size(); k += parts)
+                {
+                    Viewpoint &v = judged[k];
+                    v.position = candidates[k];
+                    v.gain = -1;
+                    if (!map_.sphereFree(v.position, clear))
+                        continue;
+                    v.yaw = facingYaw(v.position, c.samples);
+                    v.gain = visibleCount(v.position, v.yaw, c.samples);
+                }
+            };
+            if (workers_ && workers_->size() > 1 && candidates.size() > 1)
+                workers_->parallelFor(workers_->size(), judge);
+            else
+                judge(0, 0, candidates.size());
+            for (const Viewpoint &v : judged)
+                if (v.gain >= minVis)
+                    c.viewpoints.push_back(v);
+            candidates.clear();
         };
         for (double z0 : heights)
             ring(z0);

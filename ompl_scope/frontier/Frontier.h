@@ -3,6 +3,7 @@
 
 #include "ompl_scope/mapping/ExplorationMap.h"
 #include "ompl_scope/sensing/DepthCamera.h"
+#include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/SparseCellArray.h"
 
 #include <unordered_map>
@@ -117,6 +118,10 @@ namespace ompl_scope
         const FrontierConfig &config() const { return config_; }
         /** \brief Map the frontier is computed on. */
         const ExplorationMap &map() const { return map_; }
+        /** \brief Evaluates a cluster's viewpoint candidates on these threads (null: the caller's
+            only); the viewpoints do not depend on it. The pool must outlive the frontier or be
+            reset to null. */
+        void setWorkers(WorkerPool *workers) { workers_ = workers; }
 
     private:
         // The steps of update(), in order.
@@ -136,6 +141,7 @@ namespace ompl_scope
         const DepthCamera &camera_;
         double radius_;
         FrontierConfig config_;
+        WorkerPool *workers_{nullptr};
         std::vector<std::uint8_t> flag_;
         // Frontier flag per cell (bit 0); bit kSeen marks the cells already re-flagged in this update
         // (clear between updates), which saves a second per-cell array.

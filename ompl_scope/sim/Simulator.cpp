@@ -45,6 +45,7 @@ namespace ompl_scope
             camera_->setWorkers(workers_.get());
         }
         frontier_ = std::make_unique<FrontierManager>(*map_, *camera_, problem_.vehicle.radius, options_.frontier);
+        frontier_->setWorkers(workers_.get());
     }
 
     Simulator::~Simulator() = default;

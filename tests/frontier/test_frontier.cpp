@@ -505,3 +505,37 @@ TEST(FrontierManager, ClusterWithViewpointNearFindsTheFirstClusterOfferingOne)
     EXPECT_GE(withViewpoints, 1);
     EXPECT_EQ(fm.clusterWithViewpointNear(Eigen::Vector3d(-20, -20, -20), 1.0), nullptr);
 }
+
+// The viewpoint candidates of a cluster are judged on the worker threads: the clusters and their
+// viewpoints (order, position, heading, gain) are those the caller's thread alone computes.
+TEST(FrontierManager, ViewpointsAreTheSameOnTwoThreads)
+{
+    const TruthGrid truth = roomTruth();
+    ExplorationMap map(truth.geometry(), kBounds);
+    DepthCamera cam(camConfig());
+    FrontierManager alone(map, cam, 0.2, frontierConfig()), pooled(map, cam, 0.2, frontierConfig());
+    WorkerPool pool(2);
+    pooled.setWorkers(&pool);
+    std::size_t compared = 0;
+    for (std::size_t k = 0; k < kPoses.size(); ++k)
+    {
+        const MapUpdate &u = map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw));
+        alone.update(u);
+        pooled.update(u);
+        ASSERT_EQ(alone.clusters().size(), pooled.clusters().size()) << "frame " << k;
+        for (std::size_t i = 0; i < alone.clusters().size(); ++i)
+        {
+            const FrontierCluster &a = alone.clusters()[i], &b = pooled.clusters()[i];
+            EXPECT_EQ(a.id, b.id);
+            ASSERT_EQ(a.viewpoints.size(), b.viewpoints.size()) << "frame " << k << ", cluster " << a.id;
+            for (std::size_t v = 0; v < a.viewpoints.size(); ++v)
+            {
+                EXPECT_EQ(a.viewpoints[v].position, b.viewpoints[v].position);
+                EXPECT_EQ(a.viewpoints[v].yaw, b.viewpoints[v].yaw);
+                EXPECT_EQ(a.viewpoints[v].gain, b.viewpoints[v].gain);
+                ++compared;
+            }
+        }
+    }
+    EXPECT_GT(compared, 50u);
+}

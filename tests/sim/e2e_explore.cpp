@@ -155,7 +155,8 @@ TEST(Explore, DeterministicModeRepeatsExactly)
     EXPECT_EQ(jsonString(slurp(a / "summary.json"), "terminated_by"), "time_limit");
 }
 
-// The thread count changes no result: with two threads the camera and the map split their loops.
+// The thread count changes no result: with two threads the camera, the map and the frontier
+// stage split their loops.
 TEST(Explore, ScopeFliesTheSameWithOneAndTwoThreads)
 {
     const fs::path a = freshDir("threads_1"), b = freshDir("threads_2");
