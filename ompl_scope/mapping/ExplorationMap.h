@@ -30,6 +30,13 @@ namespace ompl_scope
         std::vector<std::size_t> changed;
         /** \brief AABB of the changed cells (empty when nothing changed). */
         CellBox box;
+        /** \brief Adds u's cells and box: the changes of several frames as one update (a cell
+            changed twice is listed twice, which every consumer reads as one change). */
+        void append(const MapUpdate &u)
+        {
+            changed.insert(changed.end(), u.changed.begin(), u.changed.end());
+            box.extend(u.box);
+        }
     };
 
     /** \brief Dense voxel map of unknown / free / occupied over fixed bounds. Integration casts

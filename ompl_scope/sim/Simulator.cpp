@@ -23,11 +23,6 @@ namespace ompl_scope
         {
             return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
         }
-        void appendUpdate(MapUpdate &acc, const MapUpdate &u)
-        {
-            acc.changed.insert(acc.changed.end(), u.changed.begin(), u.changed.end());
-            acc.box.extend(u.box);
-        }
     }  // namespace
 
     Simulator::Simulator(const Problem &problem, std::shared_ptr<const Scene> scene, const SimOptions &options)
@@ -189,7 +184,7 @@ namespace ompl_scope
         st.mappingMs = integrateMs + mirrorMs;
         res.perception_ms["mapping"] += st.mappingMs;
         res.perception_ms["frontier"] += st.frontierMs;
-        appendUpdate(st.pending, upd);
+        st.pending.append(upd);
         // Free cells can turn occupied (a wall first seen edge-on): the rest of the flight must
         // stay valid on the new map, or the planner is asked at once and the path to its goal
         // re-planned (a "keep" answer cannot keep a blocked path).

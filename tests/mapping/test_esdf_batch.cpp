@@ -18,12 +18,6 @@ using namespace ompl_scope;
 namespace
 {
     const Box3 kBounds{{0, 0, 0}, {8, 6, 2}};
-
-    void append(MapUpdate &acc, const MapUpdate &u)
-    {
-        acc.changed.insert(acc.changed.end(), u.changed.begin(), u.changed.end());
-        acc.box.extend(u.box);
-    }
 }  // namespace
 
 TEST(EsdfBatch, SeveralFramesInOneUpdateGiveThePerFrameDistances)
@@ -55,7 +49,7 @@ TEST(EsdfBatch, SeveralFramesInOneUpdateGiveThePerFrameDistances)
             const MapUpdate &u = map.integrate(cam.capture(truth, p, yaw));
             changedCells += u.changed.size();
             perFrame.update(u);
-            append(pending, u);
+            pending.append(u);
             ++frames;
             if (--nextBatch > 0)
                 continue;
