@@ -69,6 +69,8 @@ namespace ompl_scope
                 run["frames INTEGER"] = std::to_string(r.frames);
                 run["failed_goals INTEGER"] = std::to_string(r.failed_goals);
                 run["blocked_paths INTEGER"] = std::to_string(r.blocked_paths);
+                run["brakes INTEGER"] = std::to_string(r.brakes);
+                run["path_brakes INTEGER"] = std::to_string(r.path_brakes);
                 run["frontier_cells_left INTEGER"] = std::to_string(r.frontier_cells_left);
                 run["loiters INTEGER"] = std::to_string(r.loiters);
                 run["peak_rss_mb REAL"] = num(r.peak_rss_mb);

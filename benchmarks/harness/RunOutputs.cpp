@@ -115,6 +115,8 @@ namespace ompl_scope
         o << "  \"collisions\": " << r.collisions << ",\n";
         o << "  \"failed_goals\": " << r.failed_goals << ",\n";
         o << "  \"blocked_paths\": " << r.blocked_paths << ",\n";
+        o << "  \"brakes\": " << r.brakes << ",\n";
+        o << "  \"path_brakes\": " << r.path_brakes << ",\n";
         o << "  \"frontier_cells_left\": " << r.frontier_cells_left << ",\n";
         o << "  \"frontier_clusters_left\": " << r.frontier_clusters_left << ",\n";
         o << "  \"loiters\": " << r.loiters << ",\n";

@@ -119,6 +119,10 @@ namespace ompl_scope
         std::size_t failed_goals{0};
         /** \brief Times the map showed the rest of the flight blocked (the path was re-planned or the vehicle braked). */
         std::size_t blocked_paths{0};
+        /** \brief Times the vehicle braked to rest because its blocked flight had no replacement. */
+        std::size_t brakes{0};
+        /** \brief Of brakes, those along the flown path because a straight stop was not free on the map. */
+        std::size_t path_brakes{0};
         /** \brief Frontier cells (and clusters of at least min_cluster_size cells) left at the end:
             a run that ends with no_reachable_frontier and frontier left saw it but found no way there. */
         std::size_t frontier_cells_left{0};

@@ -6,6 +6,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <vector>
 
 namespace ompl_scope
 {
@@ -39,7 +40,8 @@ namespace ompl_scope
     }
 
     /** \brief Straight-line braking from s to rest at the acceleration limit (yaw held): what the
-        vehicle does when the map shows its trajectory blocked and no new one is ready. */
+        vehicle does when the map shows its trajectory blocked and no new one is ready, as long as
+        the line stays free on the map (else brakeAlong()). */
     inline Trajectory brakeFrom(const TrajectorySample &s, double aMax)
     {
         Trajectory t;
@@ -122,4 +124,75 @@ namespace ompl_scope
             return false;
         }
     };
+    /** \brief Braking to rest at the acceleration limit along the path flight f flies from ts (yaw
+        held): the stop for a blocked trajectory whose straight-line stop would leave the checked
+        path, e.g. a curve along a wall. The path up to the blocking point was valid on the map, and
+        the braking distance along it is the straight line's. Deceleration along the path is the
+        limit; a curve's sideways acceleration comes on top, at most the flown trajectory's own
+        there (its speed at each point of the path is lower). */
+    inline Trajectory brakeAlong(const Flight &f, double ts, double aMax)
+    {
+        const TrajectorySample s0 = f.peek(ts);
+        const double v0 = s0.v.norm();
+        const double stop = v0 * v0 / (2.0 * aMax);
+        // The path ahead as a polyline with its arc length, up to the braking distance.
+        std::vector<Eigen::Vector3d> pts{s0.p};
+        std::vector<double> arc{0.0};
+        const double end = ts + f.untilEnd(ts);
+        for (double u = ts + 0.01; u <= end + 1e-9 && arc.back() < stop; u += 0.01)
+        {
+            const Eigen::Vector3d p = f.peek(u).p;
+            const double d = (p - pts.back()).norm();
+            if (d < 1e-9)
+                continue;
+            pts.push_back(p);
+            arc.push_back(arc.back() + d);
+        }
+        Trajectory t;
+        const double T = v0 / aMax;
+        std::size_t k = 0;  // segment [k, k + 1] holding the current arc length
+        for (int i = 0;; ++i)
+        {
+            const double ti = std::min(i * t.dt(), T);
+            const double s = std::min(v0 * ti - 0.5 * aMax * ti * ti, arc.back());
+            while (k + 2 < pts.size() && arc[k + 1] < s)
+                ++k;
+            TrajectorySample x;
+            x.t = i * t.dt();
+            x.yaw = s0.yaw;
+            if (pts.size() < 2)
+                x.p = s0.p;
+            else
+            {
+                const double len = arc[k + 1] - arc[k];
+                const double w = std::clamp((s - arc[k]) / len, 0.0, 1.0);
+                x.p = pts[k] + w * (pts[k + 1] - pts[k]);
+                x.v = (pts[k + 1] - pts[k]) / len * (v0 - aMax * ti);
+            }
+            const bool atEnd = ti >= T || s >= arc.back();
+            if (atEnd)
+                x.v.setZero();
+            t.push_back(x);
+            if (atEnd)
+                break;
+        }
+        return t;
+    }
+
+    /** \brief True when every state of trajectory tr (every 0.05 s) passes valid(p), ignoring states
+        within `escape` of its start (the trajectory stage's escape rule). */
+    template <typename Valid>
+    bool trajectoryFree(const Trajectory &tr, double escape, Valid &&valid)
+    {
+        if (tr.empty())
+            return true;
+        const Eigen::Vector3d p0 = tr.samples().front().p;
+        for (double u = 0.0; u <= tr.duration() + 1e-9; u += 0.05)
+        {
+            const Eigen::Vector3d p = tr.sample(u).p;
+            if ((p - p0).norm() > escape && !valid(p))
+                return false;
+        }
+        return valid(tr.samples().back().p) || (tr.samples().back().p - p0).norm() <= escape;
+    }
 }  // namespace ompl_scope

@@ -426,9 +426,19 @@ namespace ompl_scope
             return false;
         if (a.wasBlocked && !installed)
         {
-            // No new trajectory for the blocked one: stop rather than fly on into it.
-            st.flight.next = brakeFrom(st.flight.peek(st.t + a.lead), problem_.vehicle.a_max);
-            st.flight.nextStart = st.t + a.lead;
+            // No new trajectory for the blocked one: stop rather than fly on into it, on a straight
+            // line when the map shows it free, else along the path flown so far checked.
+            const double ts = st.t + a.lead;
+            ++st.res.brakes;
+            Trajectory stop = brakeFrom(st.flight.peek(ts), problem_.vehicle.a_max);
+            if (!trajectoryFree(stop, st.stage.escapeDistance(),
+                                [this](const Eigen::Vector3d &p) { return checker_->isFreeInGrid(p); }))
+            {
+                stop = brakeAlong(st.flight, ts, problem_.vehicle.a_max);
+                ++st.res.path_brakes;
+            }
+            st.flight.next = std::move(stop);
+            st.flight.nextStart = ts;
             st.flight.hasNext = true;
         }
         return true;

@@ -7,19 +7,30 @@ using namespace ompl_scope;
 
 namespace
 {
-    // Straight flight along +x at 2 m/s for 2 s from the origin.
-    Trajectory line()
+    // States every dt over [0, T], each filled in by state(s) from its time s.t.
+    template <typename State>
+    Trajectory sampled(double T, State &&state)
     {
         Trajectory t;
-        for (int i = 0; i * t.dt() <= 2.0 + 1e-9; ++i)
+        for (int i = 0; i * t.dt() <= T + 1e-9; ++i)
         {
             TrajectorySample s;
             s.t = i * t.dt();
-            s.p = Eigen::Vector3d(2.0 * s.t, 0, 1);
-            s.v = Eigen::Vector3d(2.0, 0, 0);
+            state(s);
             t.push_back(s);
         }
         return t;
+    }
+
+    // Straight flight along +x at 2 m/s for 2 s from the origin.
+    Trajectory line()
+    {
+        return sampled(2.0,
+                       [](TrajectorySample &s)
+                       {
+                           s.p = Eigen::Vector3d(2.0 * s.t, 0, 1);
+                           s.v = Eigen::Vector3d(2.0, 0, 0);
+                       });
     }
 }  // namespace
 
@@ -88,4 +99,54 @@ TEST(Flight, ReplanBeforeEndCountsFromTheGoalPassage)
     EXPECT_NEAR(f.remainingFor(1.0, 0.5), 0.5, 1e-9);
     // ... and never beyond the tail's end.
     EXPECT_NEAR(f.remainingFor(0.5, 3.0), 1.5, 1e-9);
+}
+
+namespace
+{
+    // A quarter circle of radius 2 m about the origin at 2 m/s (z = 1).
+    Trajectory arc()
+    {
+        return sampled(M_PI / 2,
+                       [](TrajectorySample &s)
+                       {
+                           s.p = Eigen::Vector3d(2.0 * std::cos(s.t), 2.0 * std::sin(s.t), 1);
+                           s.v = Eigen::Vector3d(-2.0 * std::sin(s.t), 2.0 * std::cos(s.t), 0);
+                       });
+    }
+}  // namespace
+
+TEST(Flight, BrakeAlongStopsOnTheCurvedPathWhereTheStraightStopLeavesIt)
+{
+    Flight f;
+    f.cur = arc();
+    // The free space is a 0.1 m corridor about the arc: the straight stop runs off it.
+    auto valid = [](const Eigen::Vector3d &p) { return std::abs(p.head<2>().norm() - 2.0) < 0.05; };
+    const TrajectorySample s = f.peek(0.3);
+    EXPECT_FALSE(trajectoryFree(brakeFrom(s, 3.0), 0.0, valid));
+    const Trajectory b = brakeAlong(f, 0.3, 3.0);
+    EXPECT_TRUE(trajectoryFree(b, 0.0, valid));
+    // The straight stop's time and distance, measured along the arc.
+    EXPECT_NEAR(b.duration(), 2.0 / 3.0, b.dt() + 1e-9);
+    const TrajectorySample e = b.sample(b.duration());
+    EXPECT_NEAR(2.0 * std::atan2(e.p.y(), e.p.x()) - 2.0 * 0.3, 4.0 / 6.0, 0.01);
+    EXPECT_NEAR(e.v.norm(), 0.0, 1e-9);
+    for (std::size_t i = 0; i < b.samples().size(); ++i)
+    {
+        const TrajectorySample &x = b.samples()[i];
+        EXPECT_NEAR(x.p.head<2>().norm(), 2.0, 1e-3);
+        EXPECT_DOUBLE_EQ(x.yaw, s.yaw);
+        if (i > 0)
+            EXPECT_LE(x.v.norm(), b.samples()[i - 1].v.norm() + 1e-12) << "slows down monotonically";
+    }
+    // Braking from rest, or with the flight at its end, stays where it is.
+    EXPECT_EQ(brakeAlong(f, 5.0, 3.0).size(), 1u);
+}
+
+TEST(Flight, TrajectoryFreeIgnoresTheEscapeZoneOnly)
+{
+    const Trajectory t = line();  // x from 0 to 4
+    EXPECT_TRUE(trajectoryFree(t, 0.3, [](const Eigen::Vector3d &p) { return p.x() > 0.2; }));
+    EXPECT_FALSE(trajectoryFree(t, 0.1, [](const Eigen::Vector3d &p) { return p.x() > 0.2; }));
+    EXPECT_FALSE(trajectoryFree(t, 0.3, [](const Eigen::Vector3d &p) { return p.x() < 3.99; }))
+        << "the last state counts";
 }
