@@ -246,3 +246,20 @@ TEST(Explore, PathBlockedByALateSeenWallIsReplannedNotFlown)
     EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
     EXPECT_GE(jsonNumber(s, "coverage_m3"), 1635.0);  // the observable volume is 1640.9 m^3
 }
+
+// FALCON on the octa maze, seed 5, flies a curve along a wall when a frame shows the rest of its
+// flight blocked and its replan finds no way: the straight-line stop from that curve crosses cells
+// the map does not show free, so the vehicle brakes along the path it was flying instead.
+TEST(Explore, BlockedFlightOnACurveBrakesAlongItsPath)
+{
+    const fs::path out = freshDir("falcon_octa_5");
+    const ToolRun r =
+        explore("--problem " + kSrc + "/problems/epee/octa_maze.yaml --maps " + kMaps +
+                " --planner falcon --deterministic --threads 1 --no-replay --seed 5 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string s = slurp(out / "summary.json");
+    EXPECT_GE(jsonNumber(s, "path_brakes"), 1) << "the run no longer exercises the stop along the path";
+    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
+    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
+    EXPECT_GE(jsonNumber(s, "coverage_m3"), 1952.3);  // 99.5 % of the observable 1962.1 m^3
+}
