@@ -163,6 +163,17 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     EXPECT_NE(out.find("| bench_tiny | nearest_frontier | "), std::string::npos) << out;
     EXPECT_NE(out.find("| yawing at 1.2 rad/s or more | speed meanwhile (m/s) |"), std::string::npos) << out;
     EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+    // gap.py on the study: a row per scene and planner; with the baseline's own runs filed as SCOPE's
+    // too, SCOPE's gap to it is zero in both parts.
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "gap.py", root() + "/full"}, &out), 0);
+    EXPECT_NE(out.find("| bench_tiny | nearest_frontier | 3 | "), std::string::npos) << out;
+    EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+    const std::filesystem::path asScope = root() + "/full/runs/bench_tiny/scope";
+    std::filesystem::copy(root() + "/full/runs/bench_tiny/nearest_frontier", asScope,
+                          std::filesystem::copy_options::recursive);
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "gap.py", root() + "/full"}, &out), 0);
+    EXPECT_NE(out.find("| +0.0 | +0.0 (best: nearest_frontier) |"), std::string::npos) << out;
+    std::filesystem::remove_all(asScope);
     // results.py: the study as Table I and as a scale study, into a document outside the
     // repository (its figures beside it), titled by title.txt, ending with the negative results.
     const std::filesystem::path studies = root() + "/studies", doc = root() + "/doc/RESULTS.md";
