@@ -2,10 +2,66 @@
 
 #include <algorithm>
 #include <deque>
-#include <queue>
+#include <functional>
 
 namespace ompl_scope
 {
+    namespace
+    {
+        using Item = std::pair<double, int>;
+
+        /** Dijkstra from the seeded heap (a min-heap of (distance, node)): pops in (distance, node)
+            order, skips stale entries and those beyond maxDist, calls settle(u, d) (false stops the
+            search before u's edges are relaxed) and relaxes u's edges through edges(u, f), f(v,
+            length): a shorter distance within maxDist goes through relax(v, u, distance) and onto the
+            heap. Every search of the graph relaxes in this one order, so their distances agree to
+            the bit whatever each keeps. */
+        template <typename DistOf, typename Edges, typename Settle, typename Relax>
+        void dijkstra(std::vector<Item> &heap, double maxDist, DistOf &&distOf, Edges &&edges, Settle &&settle,
+                      Relax &&relax)
+        {
+            const std::greater<Item> later;
+            while (!heap.empty())
+            {
+                std::pop_heap(heap.begin(), heap.end(), later);
+                const auto [d, u] = heap.back();
+                heap.pop_back();
+                if (d > distOf(u) || d > maxDist)
+                    continue;
+                if (!settle(u, d))
+                    return;
+                edges(u,
+                      [&, d = d, u = u](int v, double len)
+                      {
+                          const double nd = d + len;
+                          if (nd < distOf(v) && nd <= maxDist)
+                          {
+                              relax(v, u, nd);
+                              heap.emplace_back(nd, v);
+                              std::push_heap(heap.begin(), heap.end(), later);
+                          }
+                      });
+            }
+        }
+
+        /** The edges of nodes as dijkstra() reads them, with the lengths every search adds. */
+        auto nodeEdges(const std::vector<SkeletonNode> &nodes)
+        {
+            return [&nodes](int u, auto &&f)
+            {
+                for (int v : nodes[u].adj)
+                    f(v, (nodes[v].position - nodes[u].position).norm());
+            };
+        }
+
+        /** Pushes (d, v) onto the min-heap. */
+        void seed(std::vector<Item> &heap, double d, int v)
+        {
+            heap.emplace_back(d, v);
+            std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+        }
+    }  // namespace
+
     std::vector<int> GraphSearch::pathTo(int n) const
     {
         std::vector<int> path;
@@ -35,14 +91,13 @@ namespace ompl_scope
         r.dist.assign(nodes_.size(), kInf);
         r.hops.assign(nodes_.size(), -1);
         r.pred.assign(nodes_.size(), -1);
-        using Item = std::pair<double, int>;
-        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
+        std::vector<Item> heap;
         for (const auto &s : sources)
             if (s.first >= 0 && s.first < (int)nodes_.size() && nodes_[s.first].alive && s.second < r.dist[s.first])
             {
                 r.dist[s.first] = s.second;
                 r.hops[s.first] = 0;
-                open.emplace(s.second, s.first);
+                seed(heap, s.second, s.first);
             }
         // Targets still to settle (a node is settled at its first pop at its final distance).
         std::vector<char> pending;
@@ -59,30 +114,15 @@ namespace ompl_scope
             if (left == 0)
                 return r;
         }
-        while (!open.empty())
-        {
-            const auto [d, u] = open.top();
-            open.pop();
-            if (d > r.dist[u] || d > maxDist)
-                continue;
-            if (targets != nullptr && pending[u])
+        dijkstra(
+            heap, maxDist, [&](int v) { return r.dist[v]; }, nodeEdges(nodes_),
+            [&](int u, double) { return targets == nullptr || !pending[u] || (pending[u] = 0, --left > 0); },
+            [&](int v, int u, double nd)
             {
-                pending[u] = 0;
-                if (--left == 0)
-                    break;
-            }
-            for (int v : nodes_[u].adj)
-            {
-                const double nd = d + (nodes_[v].position - nodes_[u].position).norm();
-                if (nd < r.dist[v] && nd <= maxDist)
-                {
-                    r.dist[v] = nd;
-                    r.hops[v] = r.hops[u] + 1;
-                    r.pred[v] = u;
-                    open.emplace(nd, v);
-                }
-            }
-        }
+                r.dist[v] = nd;
+                r.hops[v] = r.hops[u] + 1;
+                r.pred[v] = u;
+            });
         return r;
     }
 
@@ -118,8 +158,12 @@ namespace ompl_scope
                 live[groupOf[u]] = 1;
         std::vector<double> dist(n, kInf);
         std::vector<int> seen;  // nodes whose dist was set: reset after each search
-        using Item = std::pair<double, int>;
         std::vector<Item> heap;
+        const auto compact = [&](int u, auto &&f)
+        {
+            for (int e = first[u]; e < first[u + 1]; ++e)
+                f(to[e], len[e]);
+        };
         for (int i = 0; i + 1 < g; ++i)
         {
             out[i].assign(g, kInf);
@@ -133,37 +177,28 @@ namespace ompl_scope
                 {
                     dist[sNode] = 0.0;
                     seen.push_back(sNode);
-                    heap.emplace_back(0.0, sNode);
-                    std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
+                    seed(heap, 0.0, sNode);
                 }
-            while (left > 0 && !heap.empty())
-            {
-                std::pop_heap(heap.begin(), heap.end(), std::greater<Item>());
-                const auto [d, u] = heap.back();
-                heap.pop_back();
-                if (d > dist[u])
-                    continue;
-                const int k = groupOf[u];
-                if (k > i && pending[k])
-                {
-                    pending[k] = 0;
-                    out[i][k] = d;
-                    --left;
-                }
-                for (int e = first[u]; e < first[u + 1]; ++e)
-                {
-                    const int v = to[e];
-                    const double nd = d + len[e];
-                    if (nd < dist[v])
+            if (left > 0)
+                dijkstra(
+                    heap, kInf, [&](int v) { return dist[v]; }, compact,
+                    [&](int u, double d)
+                    {
+                        const int k = groupOf[u];
+                        if (k > i && pending[k])
+                        {
+                            pending[k] = 0;
+                            out[i][k] = d;
+                            return --left > 0;
+                        }
+                        return true;
+                    },
+                    [&](int v, int, double nd)
                     {
                         if (dist[v] == kInf)
                             seen.push_back(v);
                         dist[v] = nd;
-                        heap.emplace_back(nd, v);
-                        std::push_heap(heap.begin(), heap.end(), std::greater<Item>());
-                    }
-                }
-            }
+                    });
             for (int v : seen)
                 dist[v] = kInf;
             seen.clear();
@@ -189,32 +224,20 @@ namespace ompl_scope
         }
         const unsigned e = scratch.epoch;
         auto distOf = [&](int v) { return scratch.stamp[v] == e ? scratch.dist[v] : kInf; };
-        using Item = std::pair<double, int>;
-        std::priority_queue<Item, std::vector<Item>, std::greater<Item>> open;
         scratch.dist[source] = 0.0;
         scratch.stamp[source] = e;
         out.emplace_back(source, 0.0);
-        open.emplace(0.0, source);
-        // The relaxations of search(), in the same order, so the distances are the same.
-        while (!open.empty())
-        {
-            const auto [d, u] = open.top();
-            open.pop();
-            if (d > distOf(u) || d > maxDist)
-                continue;
-            for (int v : nodes_[u].adj)
+        std::vector<Item> heap;
+        seed(heap, 0.0, source);
+        dijkstra(
+            heap, maxDist, distOf, nodeEdges(nodes_), [](int, double) { return true; },
+            [&](int v, int, double nd)
             {
-                const double nd = d + (nodes_[v].position - nodes_[u].position).norm();
-                if (nd < distOf(v) && nd <= maxDist)
-                {
-                    if (scratch.stamp[v] != e)
-                        out.emplace_back(v, 0.0);
-                    scratch.dist[v] = nd;
-                    scratch.stamp[v] = e;
-                    open.emplace(nd, v);
-                }
-            }
-        }
+                if (scratch.stamp[v] != e)
+                    out.emplace_back(v, 0.0);
+                scratch.dist[v] = nd;
+                scratch.stamp[v] = e;
+            });
         for (auto &o : out)
             o.second = scratch.dist[o.first];
         std::sort(out.begin(), out.end());
