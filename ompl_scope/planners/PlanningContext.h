@@ -7,6 +7,7 @@
 #include "ompl_scope/mapping/Esdf.h"
 #include "ompl_scope/mapping/ExplorationMap.h"
 #include "ompl_scope/sensing/DepthCamera.h"
+#include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/Problem.h"
 
 #include <chrono>
@@ -102,6 +103,9 @@ namespace ompl_scope
         /** \brief The ground truth. Only the known-map oracle may read it; exploration planners
             must not. */
         const TruthGrid *truth{nullptr};
+        /** \brief Threads a planner may split its data-parallel loops over (the simulator's, which
+            are idle while the planner runs); nullptr: one. Results must not depend on them. */
+        WorkerPool *workers{nullptr};
     };
 
     /** \brief Answer of one planning iteration. */

@@ -271,7 +271,8 @@ namespace ompl_scope
                             start,
                             st.timer,
                             std::max(0.0, st.flight.remainingFor(t + a.lead, planner.getReplanBeforeEnd())),
-                            scene_->truth.get()};
+                            scene_->truth.get(),
+                            workers_.get()};
         a.pr = planner.plan(ctx);
         a.wasBlocked = st.blocked;
         st.blocked = false;

@@ -61,6 +61,29 @@ TEST(FuelCost, DetourAroundAPillarIsLongerThanTheDistance)
         EXPECT_TRUE(w.checker->segmentFreeInGrid(path[i - 1], path[i]));
 }
 
+TEST(FuelCost, LengthsOnTwoThreadsAreTheOneThreadLengths)
+{
+    World w(kCorridor);
+    w.pillar(5.0, 1.5, 1.0);
+    w.pillar(9.0, 1.5, 1.0);
+    w.commit();
+    // Straight segments, detours round either pillar (bounded A*) and an unreachable end.
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> q;
+    for (double x0 : {1.0, 3.5, 6.5})
+        for (double x1 : {2.0, 6.5, 10.5, 12.0})
+            q.emplace_back(Eigen::Vector3d(x0, 1.5, 1.0), Eigen::Vector3d(x1, 1.5, 1.0));
+    q.emplace_back(Eigen::Vector3d(1.0, 1.5, 1.0), Eigen::Vector3d(5.0, 1.5, 1.0));  // inside a pillar
+    FuelPathCost one(*w.checker, FuelCostParams()), two(*w.checker, FuelCostParams());
+    WorkerPool pool(2);
+    const std::vector<double> a = one.lengths(q, nullptr), b = two.lengths(q, &pool);
+    ASSERT_EQ(b.size(), q.size());
+    for (std::size_t k = 0; k < q.size(); ++k)
+        EXPECT_EQ(a[k], b[k]) << "query " << k;
+    EXPECT_GT(one.searches(), 0u);
+    EXPECT_EQ(two.searches(), one.searches());
+    EXPECT_EQ(a.back(), FuelCostParams().unreachable);
+}
+
 TEST(FuelFrontierInfo, FollowsTheSplitAndUpdatesIncrementally)
 {
     // One wide unknown wall piece (12 m along x) is split by PCA into pieces no wider than 2 m:

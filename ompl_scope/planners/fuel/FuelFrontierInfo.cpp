@@ -49,6 +49,30 @@ namespace ompl_scope
         return L;
     }
 
+    std::vector<double> FuelPathCost::lengths(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> &pairs,
+                                              WorkerPool *workers)
+    {
+        std::vector<double> out(pairs.size());
+        if (workers == nullptr || workers->size() < 2 || pairs.size() < 2)
+        {
+            for (std::size_t q = 0; q < pairs.size(); ++q)
+                out[q] = length(pairs[q].first, pairs[q].second);
+            return out;
+        }
+        const unsigned n = workers->size();
+        std::vector<FuelPathCost> parts(n, *this);
+        workers->parallelFor(n,
+                             [&](unsigned part, std::size_t, std::size_t)
+                             {
+                                 for (std::size_t q = part; q < pairs.size(); q += n)
+                                     out[q] = parts[part].length(pairs[q].first, pairs[q].second);
+                             });
+        const std::size_t before = searches_;
+        for (const FuelPathCost &p : parts)
+            searches_ += p.searches_ - before;
+        return out;
+    }
+
     double FuelPathCost::cost(double L, const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
                               const Eigen::Vector3d &p1, double yaw1, const FuelCostParams &params)
     {
@@ -114,21 +138,27 @@ namespace ompl_scope
         return st;
     }
 
-    std::size_t FuelFrontierInfo::updateCosts(FuelPathCost &cost)
+    std::size_t FuelFrontierInfo::updateCosts(FuelPathCost &cost, WorkerPool *workers)
     {
-        std::size_t n = 0;
-        const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+        // The missing pairs (old-new and new-new), top viewpoint to top viewpoint.
+        std::vector<std::pair<std::size_t, std::size_t>> todo;
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> ends;
         for (std::size_t i = 0; i < entries_.size(); ++i)
             for (std::size_t j = i + 1; j < entries_.size(); ++j)
-            {
-                const std::uint64_t k = key(entries_[i].id, entries_[j].id);
-                if (pair_.count(k))
-                    continue;
-                const Viewpoint &a = entries_[i].views.front(), &b = entries_[j].views.front();
-                pair_[k] = cost.full(a.position, zero, a.yaw, b.position, b.yaw);
-                ++n;
-            }
-        return n;
+                if (!pair_.count(key(entries_[i].id, entries_[j].id)))
+                {
+                    todo.emplace_back(i, j);
+                    ends.emplace_back(entries_[i].views.front().position, entries_[j].views.front().position);
+                }
+        const std::vector<double> L = cost.lengths(ends, workers);
+        const Eigen::Vector3d zero = Eigen::Vector3d::Zero();
+        for (std::size_t q = 0; q < todo.size(); ++q)
+        {
+            const Viewpoint &a = entries_[todo[q].first].views.front(), &b = entries_[todo[q].second].views.front();
+            pair_[key(entries_[todo[q].first].id, entries_[todo[q].second].id)] =
+                FuelPathCost::cost(L[q], a.position, zero, a.yaw, b.position, b.yaw, cost.params());
+        }
+        return todo.size();
     }
 
     double FuelFrontierInfo::cost(std::size_t i, std::size_t j) const

@@ -5,6 +5,7 @@
 #include "ompl_scope/frontier/Blacklist.h"
 #include "ompl_scope/frontier/Frontier.h"
 #include "ompl_scope/trajectory/PathSearch.h"
+#include "ompl_scope/util/WorkerPool.h"
 #include "ompl_scope/world/Problem.h"
 
 #include <cstdint>
@@ -49,6 +50,11 @@ namespace ompl_scope
         FuelPathCost(const MapValidityChecker &checker, const FuelCostParams &params);
         /** \brief Path length a -> b (params.unreachable when none); path gets the polyline. */
         double length(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path = nullptr);
+        /** \brief length() of every (a, b) pair, in order; split over workers' threads when given
+            (each searching with its own copy of this cost, interleaved since a query is a straight
+            segment or a bounded A*): the lengths do not depend on the thread count. */
+        std::vector<double> lengths(const std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> &pairs,
+                                    WorkerPool *workers);
         /** \brief The cost for a known length L. */
         static double cost(double L, const Eigen::Vector3d &p0, const Eigen::Vector3d &v0, double yaw0,
                            const Eigen::Vector3d &p1, double yaw1, const FuelCostParams &params);
@@ -116,7 +122,7 @@ namespace ompl_scope
         /** \brief Brings the entry set up to date with frontier (no costs). */
         SyncStats syncEntries(const FrontierManager &frontier, const Blacklist &blacklist);
         /** \brief Computes the missing pair costs (old-new and new-new) with cost. */
-        std::size_t updateCosts(FuelPathCost &cost);
+        std::size_t updateCosts(FuelPathCost &cost, WorkerPool *workers = nullptr);
         /** \brief Entries in the order of the frontier's cluster list. */
         const std::vector<Entry> &entries() const { return entries_; }
         /** \brief Cost between the top viewpoints of entries i and j (slots). */

@@ -89,16 +89,20 @@ namespace ompl_scope
         std::size_t pairs = 0;
         {
             ScopedStage st(ctx.timer, "cost_matrix");
-            pairs = fis_.updateCosts(cost);
+            pairs = fis_.updateCosts(cost, ctx.workers);
             for (int i = 0; i < n; ++i)
                 for (int j = 0; j < n; ++j)
                     if (i != j)
                         m(i + 1, j + 1) = fis_.cost(i, j);
             bool any = false;
             double lo = 0.0;
+            std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> row;
+            for (int i = 0; i < n; ++i)
+                row.emplace_back(s.position, top[i]->position);
+            const std::vector<double> rowL = cost.lengths(row, ctx.workers);
             for (int i = 0; i < n; ++i)
             {
-                const double L = cost.length(s.position, top[i]->position);
+                const double L = rowL[i];
                 any = any || L < cost_.unreachable;
                 m(0, i + 1) =
                     FuelPathCost::cost(L, s.position, s.velocity, s.yaw, top[i]->position, top[i]->yaw, cost_) +

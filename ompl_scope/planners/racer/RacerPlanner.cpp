@@ -208,7 +208,7 @@ namespace ompl_scope
             return PlanResult{};  // RACER's FINISH: no coverable frontier
         {
             ScopedStage st(ctx.timer, "cost_matrix");
-            fis_.updateCosts(cost);
+            fis_.updateCosts(cost, ctx.workers);
         }
         // A goal the bounded A* cannot reach is confirmed by a full search (as FUEL's planner
         // does); a cluster out of reach is left out of this replan and the tours are made again.
