@@ -47,4 +47,32 @@ namespace ompl_scope
         bool stop_{false};
         std::vector<std::exception_ptr> errors_;  // per part
     };
+
+    /** \brief Calls f(worker, q) for every q in [0, n): on self alone without workers (or for n < 2),
+        else on the workers' threads, part p taking q = p, p + size(), ... (interleaved, as the cost
+        of a q varies) with its own copy of self. Returns the copies (empty when none were made) so
+        that the caller can fold their counters back into self; f must write each q's result to
+        its own slot. */
+    template <typename T, typename F>
+    std::vector<T> forEachInterleaved(WorkerPool *workers, std::size_t n, T &self, F &&f)
+    {
+        std::vector<T> copies;
+        if (workers == nullptr || workers->size() < 2 || n < 2)
+        {
+            for (std::size_t q = 0; q < n; ++q)
+                f(self, q);
+            return copies;
+        }
+        const unsigned parts = workers->size();
+        copies.reserve(parts);
+        for (unsigned p = 0; p < parts; ++p)
+            copies.push_back(self);
+        workers->parallelFor(parts,
+                             [&](unsigned p, std::size_t, std::size_t)
+                             {
+                                 for (std::size_t q = p; q < n; q += parts)
+                                     f(copies[p], q);
+                             });
+        return copies;
+    }
 }  // namespace ompl_scope

@@ -57,6 +57,15 @@ TEST(FalconTour, CoveragePathOnHandMadeScene)
     const std::vector<int> active{c3, u4, c1, u3, c2};  // scrambled on purpose
     const tsp::CostMatrix m = falconCoverageMatrix(zones, paths, st, active, cfg);
     ASSERT_EQ(m.size(), 6);
+    // The same matrix with the searches on two threads.
+    WorkerPool pool(2);
+    FalconPaths threaded(*s.checker, s.map, FalconCostLimits{}, FalconPathBudgets{});
+    threaded.setWorkers(&pool);
+    const tsp::CostMatrix m2 = falconCoverageMatrix(zones, threaded, st, active, cfg);
+    for (int i = 0; i < 6; ++i)
+        for (int j = 0; j < 6; ++j)
+            EXPECT_EQ(m2(i, j), m(i, j)) << i << ", " << j;
+    EXPECT_EQ(threaded.searches(), paths.searches());
     // Column 0 is zero: the tour is open.
     for (int i = 1; i < 6; ++i)
         EXPECT_EQ(m(i, 0), 0.0);
@@ -120,4 +129,10 @@ TEST(FalconTour, LocalOrderVisitsNextZoneFrontiersBeforeTheNextCpZone)
     EXPECT_EQ(n, 5u);
     EXPECT_EQ(seq, (std::vector<int>{1, 0}));
     EXPECT_EQ(next, c2);
+    // The same order with the searches on two threads.
+    WorkerPool pool(2);
+    paths.setWorkers(&pool);
+    int next2 = -2;
+    EXPECT_EQ(falconLocalOrder(zones, paths, st, fr, cp, FalconTourConfig(), tsp::SolverOptions(), next2, n), seq);
+    EXPECT_EQ(next2, c2);
 }

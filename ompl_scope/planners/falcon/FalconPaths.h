@@ -4,8 +4,10 @@
 #include "ompl_scope/collision/MapValidityChecker.h"
 #include "ompl_scope/planners/falcon/FalconCost.h"
 #include "ompl_scope/trajectory/PathSearch.h"
+#include "ompl_scope/util/WorkerPool.h"
 
 #include <optional>
+#include <vector>
 
 namespace ompl_scope
 {
@@ -47,6 +49,25 @@ namespace ompl_scope
         const FalconCostLimits &limits() const { return limits_; }
         /** \brief A* searches run so far. */
         std::size_t searches() const { return searches_; }
+        /** \brief Threads each() may split its queries over (nullptr: one). */
+        void setWorkers(WorkerPool *workers) { workers_ = workers; }
+        /** \brief out[q] = f(paths, q) for q in [0, n), over the workers' threads when set, each
+            thread searching with its own copy of these searches: the values do not depend on the
+            thread count. f must only call this class's searches and costs. */
+        template <typename F>
+        std::vector<double> each(std::size_t n, F &&f)
+        {
+            std::vector<double> out(n);
+            WorkerPool *workers = workers_;
+            workers_ = nullptr;  // the copies must not split again
+            const std::size_t before = searches_;
+            const auto parts =
+                forEachInterleaved(workers, n, *this, [&](FalconPaths &p, std::size_t q) { out[q] = f(p, q); });
+            for (const FalconPaths &p : parts)
+                searches_ += p.searches_ - before;
+            workers_ = workers;
+            return out;
+        }
 
     private:
         // Search s from the lattice anchor c (a cell centre near a); the path starts at a.
@@ -58,5 +79,6 @@ namespace ompl_scope
         FalconCostLimits limits_;
         PathSearch free_, coarse_, mixed_;
         std::size_t searches_{0};
+        WorkerPool *workers_{nullptr};
     };
 }  // namespace ompl_scope

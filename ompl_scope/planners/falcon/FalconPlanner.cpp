@@ -174,6 +174,7 @@ namespace ompl_scope
         budgets.free = budgets.mixed = (std::size_t)freeExp_;
         budgets.coarse = (std::size_t)coarseExp_;
         FalconPaths paths(ctx.checker, ctx.map, lim, budgets);
+        paths.setWorkers(ctx.workers);  // the CP and SOP matrices' searches
         Record rec{s.time, 0, 0, 0, 0, 0, 0, 0, 0, -1, -1, -1, Eigen::Vector3d::Zero()};
 
         std::vector<int> dirty;

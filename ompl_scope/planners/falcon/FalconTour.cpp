@@ -14,30 +14,49 @@ namespace ompl_scope
         tsp::CostMatrix m(n, 0.0);
         const double v = paths.limits().v;
         const auto &Z = zones.zones();
+        const std::vector<double> row = paths.each(active.size(),
+                                                   [&](FalconPaths &ps, std::size_t j)
+                                                   {
+                                                       const FalconZone &z = Z[active[j]];
+                                                       const double d = (z.center - s.position).norm();
+                                                       if (z.unknown)
+                                                           return cfg.unknown_penalty * (1000.0 + d);
+                                                       if (d <= cfg.radius)
+                                                           if (auto p = ps.free(s.position, z.center))
+                                                               return ps.time(*p, s.velocity, s.yaw, s.yaw);
+                                                       return 1000.0 + d;
+                                                   });
         for (int j = 0; j < (int)active.size(); ++j)
-        {
-            const FalconZone &z = Z[active[j]];
-            const double d = (z.center - s.position).norm();
-            double c = 1000.0 + d;
-            if (z.unknown)
-                c = cfg.unknown_penalty * (1000.0 + d);
-            else if (d <= cfg.radius)
-                if (auto p = paths.free(s.position, z.center))
-                    c = paths.time(*p, s.velocity, s.yaw, s.yaw);
-            m(0, j + 1) = c;
-        }
+            m(0, j + 1) = row[j];
         std::vector<std::vector<double>> graph(active.size());
         for (int i = 0; i < (int)active.size(); ++i)
             graph[i] = zones.bfsDistances(active[i]);
+        // The searched pairs (both known, within the radius): symmetric path times from rest.
+        std::vector<std::pair<int, int>> near;
+        for (int i = 0; i < (int)active.size(); ++i)
+            for (int j = i + 1; j < (int)active.size(); ++j)
+            {
+                const FalconZone &a = Z[active[i]], &b = Z[active[j]];
+                if (!a.unknown && !b.unknown && (a.center - b.center).norm() <= cfg.radius)
+                    near.emplace_back(i, j);
+            }
+        const std::vector<double> searched = paths.each(
+            near.size(),
+            [&](FalconPaths &ps, std::size_t q)
+            {
+                const Eigen::Vector3d &a = Z[active[near[q].first]].center, &b = Z[active[near[q].second]].center;
+                auto p = ps.coarse(a, b);
+                return p ? ps.time(*p, Eigen::Vector3d::Zero(), 0.0, 0.0) : -1.0;
+            });
+        std::size_t q = 0;
         for (int i = 0; i < (int)active.size(); ++i)
             for (int j = i + 1; j < (int)active.size(); ++j)
             {
                 const FalconZone &a = Z[active[i]], &b = Z[active[j]];
                 const double d = (a.center - b.center).norm();
                 double cij = -1, cji = -1;
-                if (!a.unknown && !b.unknown && d <= cfg.radius)
-                    if (auto p = paths.coarse(a.center, b.center))
-                        cij = cji = paths.time(*p, Eigen::Vector3d::Zero(), 0.0, 0.0);  // symmetric from rest
+                if (q < near.size() && near[q] == std::make_pair(i, j))
+                    cij = cji = searched[q++];
                 if (cij < 0)
                 {
                     // Graph distance along the BFS tree of each end (FALCON's, not a shortest path).
@@ -129,25 +148,37 @@ namespace ompl_scope
         }
         tsp::CostMatrix m(n, 0.0);
         const auto enc = [](double c) { return std::min(1000.0, std::round(c * 10.0) / 10.0); };  // x10 int, cap 1e4
-        for (int i = 0; i < nf; ++i)
-            m(0, 1 + i) = enc(paths.cost(s.position, pos[1 + i], s.velocity, s.yaw, yaw[1 + i], cfg.unknown_penalty));
+        // The searched entries: the vehicle to each frontier, and every pair with a frontier first
+        // (a path time from rest with a symmetric yaw turn is symmetric: searched once).
+        std::vector<std::pair<int, int>> searched;
+        for (int i = 0; i <= nf; ++i)
+            for (int j = i + 1; j < n; ++j)
+                if (i > 0 || j <= nf)
+                    searched.emplace_back(i, j);
+        const std::vector<double> c =
+            paths.each(searched.size(),
+                       [&](FalconPaths &ps, std::size_t q)
+                       {
+                           const auto [i, j] = searched[q];
+                           const Eigen::Vector3d v0 = i == 0 ? s.velocity : Eigen::Vector3d::Zero();
+                           return enc(ps.cost(pos[i], pos[j], v0, yaw[i], yaw[j], cfg.unknown_penalty));
+                       });
+        for (std::size_t q = 0; q < searched.size(); ++q)
+        {
+            const auto [i, j] = searched[q];
+            m(i, j) = c[q];
+            if (i > 0)
+                m(j, i) = c[q];
+        }
         for (int k = 0; k < K; ++k)
             m(0, 1 + nf + k) = enc(std::min(cum[k + 1], cp.matrix(0, cp.nodes[k + 1])));
-        for (int i = 1; i < n; ++i)
+        for (int i = nf + 1; i < n; ++i)
             for (int j = i + 1; j < n; ++j)
             {
-                if (i > nf)
-                {
-                    // CP to CP: the order is fixed, only the forward direction is ever used.
-                    const int a = i - nf, b = j - nf;  // indices into cp.zones
-                    m(i, j) = enc(std::min(cum[b] - cum[a], cp.matrix(cp.nodes[a], cp.nodes[b])));
-                    m(j, i) = 1000.0;
-                    continue;
-                }
-                // Path time is symmetric from rest with a symmetric yaw turn: search once.
-                const double c =
-                    enc(paths.cost(pos[i], pos[j], Eigen::Vector3d::Zero(), yaw[i], yaw[j], cfg.unknown_penalty));
-                m(i, j) = m(j, i) = c;
+                // CP to CP: the order is fixed, only the forward direction is ever used.
+                const int a = i - nf, b = j - nf;  // indices into cp.zones
+                m(i, j) = enc(std::min(cum[b] - cum[a], cp.matrix(cp.nodes[a], cp.nodes[b])));
+                m(j, i) = 1000.0;
             }
         std::vector<std::pair<int, int>> prec;
         for (int k = 0; k + 1 < K; ++k)

@@ -53,21 +53,10 @@ namespace ompl_scope
                                               WorkerPool *workers)
     {
         std::vector<double> out(pairs.size());
-        if (workers == nullptr || workers->size() < 2 || pairs.size() < 2)
-        {
-            for (std::size_t q = 0; q < pairs.size(); ++q)
-                out[q] = length(pairs[q].first, pairs[q].second);
-            return out;
-        }
-        const unsigned n = workers->size();
-        std::vector<FuelPathCost> parts(n, *this);
-        workers->parallelFor(n,
-                             [&](unsigned part, std::size_t, std::size_t)
-                             {
-                                 for (std::size_t q = part; q < pairs.size(); q += n)
-                                     out[q] = parts[part].length(pairs[q].first, pairs[q].second);
-                             });
         const std::size_t before = searches_;
+        const auto parts = forEachInterleaved(workers, pairs.size(), *this,
+                                              [&](FuelPathCost &c, std::size_t q)
+                                              { out[q] = c.length(pairs[q].first, pairs[q].second); });
         for (const FuelPathCost &p : parts)
             searches_ += p.searches_ - before;
         return out;
