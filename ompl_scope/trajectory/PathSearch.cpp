@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
+#include <memory_resource>
 #include <queue>
 #include <unordered_map>
 
@@ -18,6 +20,7 @@ namespace ompl_scope
             return ((std::int64_t)(c.x() + kOff) << 42) | ((std::int64_t)(c.y() + kOff) << 21) |
                    (std::int64_t)(c.z() + kOff);
         }
+        constexpr double kUnreached = std::numeric_limits<double>::infinity();
         struct Node
         {
             Eigen::Vector3i c;
@@ -76,9 +79,13 @@ namespace ompl_scope
                         stepLen.push_back(h * nbrs.back().cast<double>().norm());
                     }
 
-        std::unordered_map<std::int64_t, Node> nodes;
+        // The search's nodes and queue live in one arena released at its end: a node allocation is a
+        // pointer bump instead of a malloc (a bounded search makes tens of thousands).
+        std::pmr::monotonic_buffer_resource arena(1 << 16);
+        std::pmr::unordered_map<std::int64_t, Node> nodes(&arena);
         nodes.reserve(4096);
-        std::priority_queue<Open, std::vector<Open>, std::greater<Open>> open;
+        std::priority_queue<Open, std::pmr::vector<Open>, std::greater<Open>> open{std::greater<Open>(),
+                                                                                   std::pmr::vector<Open>(&arena)};
         const Eigen::Vector3i c0 = Eigen::Vector3i::Zero();
         nodes[key(c0)] = {c0, 0.0, -1, false};
         open.push({w * (goal - start).norm(), 0.0, key(c0)});
@@ -120,14 +127,18 @@ namespace ompl_scope
                 const Eigen::Vector3d q = pos(c);
                 if (params_.bounds && !params_.bounds->contains(q))
                     continue;
-                if (it == nodes.end() && !pointValid_(q))
+                if (it == nodes.end())
                 {
-                    nodes[k] = {c, -1.0, -1, true};  // invalid: closed forever
-                    continue;
+                    // First sight: its node test, once; a valid node waits unreached (g = inf)
+                    // until an edge to it passes.
+                    const bool valid = pointValid_(q);
+                    it = nodes.emplace(k, Node{c, valid ? kUnreached : -1.0, -1, !valid}).first;
+                    if (!valid)
+                        continue;  // invalid: closed forever
                 }
                 if (params_.check_edges ? !segmentValid_(p, q) : !pointValid_(0.5 * (p + q)))
                     continue;
-                nodes[k] = {c, g, top.k, false};
+                it->second = {c, g, top.k, false};
                 open.push({g + w * (goal - q).norm(), g, k});
             }
         }
