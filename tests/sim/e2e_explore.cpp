@@ -156,19 +156,21 @@ TEST(Explore, DeterministicModeRepeatsExactly)
 }
 
 // The thread count changes no result: with two threads the camera, the map and the frontier
-// stage split their loops.
-TEST(Explore, ScopeFliesTheSameWithOneAndTwoThreads)
+// stage split their loops, and FUEL, RACER and FALCON their cost matrices' path searches.
+TEST(Explore, EveryPlannerFliesTheSameWithOneAndTwoThreads)
 {
-    const fs::path a = freshDir("threads_1"), b = freshDir("threads_2");
-    const std::string common = "--problem " + kSrc +
-                               "/tests/data/maze_small.yaml --planner scope --deterministic --seed 3 "
-                               "--time-limit 30 --no-replay ";
-    ASSERT_EQ(explore(common + "--threads 1 --out " + a.string()).status, 0);
-    ASSERT_EQ(explore(common + "--threads 2 --out " + b.string()).status, 0);
-    const std::string ta = slurp(a / "trajectory.csv"), tb = slurp(b / "trajectory.csv");
-    EXPECT_GT(ta.size(), 1000u);
-    EXPECT_EQ(ta, tb);
-    EXPECT_EQ(slurp(a / "goals.csv"), slurp(b / "goals.csv"));
+    for (const std::string planner : {"scope", "fuel", "racer", "falcon"})
+    {
+        const fs::path a = freshDir(planner + "_threads_1"), b = freshDir(planner + "_threads_2");
+        const std::string common = "--problem " + kSrc + "/tests/data/maze_small.yaml --planner " + planner +
+                                   " --deterministic --seed 3 --time-limit 30 --no-replay ";
+        ASSERT_EQ(explore(common + "--threads 1 --out " + a.string()).status, 0) << planner;
+        ASSERT_EQ(explore(common + "--threads 2 --out " + b.string()).status, 0) << planner;
+        const std::string ta = slurp(a / "trajectory.csv"), tb = slurp(b / "trajectory.csv");
+        EXPECT_GT(ta.size(), 1000u) << planner;
+        EXPECT_EQ(ta, tb) << planner;
+        EXPECT_EQ(slurp(a / "goals.csv"), slurp(b / "goals.csv")) << planner;
+    }
 }
 
 // Bad input: one line naming the file and field, exit status 2, no output folder.
