@@ -428,7 +428,8 @@ namespace ompl_scope
         if (a.wasBlocked && !installed)
         {
             // No new trajectory for the blocked one: stop rather than fly on into it, on a straight
-            // line when the map shows it free, else along the path flown so far checked.
+            // line when the map shows it free, else along the path it was flying (checked free up
+            // to the blocking cells).
             const double ts = st.t + a.lead;
             ++st.res.brakes;
             Trajectory stop = brakeFrom(st.flight.peek(ts), problem_.vehicle.a_max);
