@@ -63,6 +63,22 @@ namespace ompl_scope
         return t;
     }
 
+    /** \brief True when a position at(u), u from t0 to t1 every 0.05 s, fails valid(p), ignoring
+        positions within `escape` of at(t0) (the trajectory stage's escape rule lets a path start
+        there). */
+    template <typename At, typename Valid>
+    bool invalidBetween(At &&at, double t0, double t1, double escape, Valid &&valid)
+    {
+        const Eigen::Vector3d p0 = at(t0);
+        for (double u = t0; u <= t1 + 1e-9; u += 0.05)
+        {
+            const Eigen::Vector3d p = at(u);
+            if ((p - p0).norm() > escape && !valid(p))
+                return true;
+        }
+        return false;
+    }
+
     /** \brief The vehicle flies `cur` and switches to `next` at its start time (perfect tracking). */
     struct Flight
     {
@@ -113,15 +129,7 @@ namespace ompl_scope
         template <typename Valid>
         bool blockedAfter(double ts, double escape, Valid &&valid) const
         {
-            const Eigen::Vector3d p0 = peek(ts).p;
-            const double end = ts + untilEnd(ts);
-            for (double u = ts; u <= end + 1e-9; u += 0.05)
-            {
-                const Eigen::Vector3d p = peek(u).p;
-                if ((p - p0).norm() > escape && !valid(p))
-                    return true;
-            }
-            return false;
+            return invalidBetween([this](double u) { return peek(u).p; }, ts, ts + untilEnd(ts), escape, valid);
         }
     };
     /** \brief Braking to rest at the acceleration limit along the path flight f flies from ts (yaw
@@ -187,12 +195,8 @@ namespace ompl_scope
         if (tr.empty())
             return true;
         const Eigen::Vector3d p0 = tr.samples().front().p;
-        for (double u = 0.0; u <= tr.duration() + 1e-9; u += 0.05)
-        {
-            const Eigen::Vector3d p = tr.sample(u).p;
-            if ((p - p0).norm() > escape && !valid(p))
-                return false;
-        }
+        if (invalidBetween([&tr](double u) { return tr.sample(u).p; }, 0.0, tr.duration(), escape, valid))
+            return false;
         return valid(tr.samples().back().p) || (tr.samples().back().p - p0).norm() <= escape;
     }
 }  // namespace ompl_scope
