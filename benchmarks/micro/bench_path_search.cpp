@@ -55,6 +55,7 @@ namespace
         }
     };
 
+    /** The 276 searches; bounded to the map's grid when state.range(0) is 1 (the dense node index). */
     void BM_FuelCostSearches(benchmark::State &state)
     {
         static KnownMaze w;
@@ -67,6 +68,8 @@ namespace
         search.params().check_edges = false;
         search.params().max_expansions = 1000;
         search.params().time_budget = 1e12;
+        if (state.range(0) == 1)
+            search.params().bounds = w.map.geometry().bounds();
         std::size_t found = 0, expansions = 0;
         for (auto _ : state)
         {
@@ -81,7 +84,7 @@ namespace
         state.counters["found"] = (double)found;
         state.counters["expansions"] = (double)expansions;
     }
-    BENCHMARK(BM_FuelCostSearches)->Unit(benchmark::kMillisecond);
+    BENCHMARK(BM_FuelCostSearches)->Arg(0)->Arg(1)->Unit(benchmark::kMillisecond);
 }  // namespace
 
 BENCHMARK_MAIN();

@@ -68,6 +68,9 @@ namespace ompl_scope
         bool segmentValid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
         /** \brief Map resolution (m). */
         double resolution() const { return map_.geometry().res; }
+        /** \brief The dense map's box. Every grid test here fails outside it, so a search bounded by
+            it finds what an unbounded one finds (and PathSearch indexes its lattice densely). */
+        Box3 gridBounds() const { return map_.geometry().bounds(); }
         /** \brief Vehicle radius (m). */
         double radius() const { return radius_; }
         /** \brief Number of FCL collide queries made so far. */

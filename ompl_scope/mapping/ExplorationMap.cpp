@@ -294,6 +294,28 @@ namespace ompl_scope
         const Cell lo = geom_.cellOf(p - Eigen::Vector3d::Constant(r));
         const Cell hi = geom_.cellOf(p + Eigen::Vector3d::Constant(r));
         const double r2 = r * r;
+        // Squared distance from p to cell c's box: only cells the sphere overlaps count.
+        const auto overlaps = [&](const Cell &c)
+        {
+            const Eigen::Vector3d cmin = geom_.origin + geom_.res * c.cast<double>();
+            const Eigen::Vector3d q = p.cwiseMax(cmin).cwiseMin(cmin + Eigen::Vector3d::Constant(geom_.res));
+            return (q - p).squaredNorm() < r2;
+        };
+        if (geom_.inside(lo) && geom_.inside(hi))
+        {
+            // The whole box is inside the grid: read the rows directly, the same cells in the same
+            // order as below (most are free, and a free cell needs no distance).
+            const std::size_t nx = (std::size_t)geom_.dims.x(), nxy = nx * (std::size_t)geom_.dims.y();
+            for (int z = lo.z(); z <= hi.z(); ++z)
+                for (int y = lo.y(); y <= hi.y(); ++y)
+                {
+                    const std::uint8_t *row = cells_.data() + (std::size_t)z * nxy + (std::size_t)y * nx;
+                    for (int x = lo.x(); x <= hi.x(); ++x)
+                        if (row[x] != (std::uint8_t)Voxel::Free && overlaps(Cell(x, y, z)))
+                            return false;
+                }
+            return true;
+        }
         for (int z = lo.z(); z <= hi.z(); ++z)
             for (int y = lo.y(); y <= hi.y(); ++y)
                 for (int x = lo.x(); x <= hi.x(); ++x)
@@ -302,10 +324,7 @@ namespace ompl_scope
                     // Most cells are free: their state is cheaper to read than their distance.
                     if (state(c) == Voxel::Free)
                         continue;
-                    // Squared distance from p to the cell's box: only cells the sphere overlaps count.
-                    const Eigen::Vector3d cmin = geom_.origin + geom_.res * c.cast<double>();
-                    const Eigen::Vector3d q = p.cwiseMax(cmin).cwiseMin(cmin + Eigen::Vector3d::Constant(geom_.res));
-                    if ((q - p).squaredNorm() < r2)
+                    if (overlaps(c))
                         return false;
                 }
         return true;

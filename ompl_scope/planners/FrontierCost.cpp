@@ -19,6 +19,7 @@ namespace ompl_scope
         search_.params().step = 3 * checker.resolution();
         search_.params().max_expansions = expansions;
         search_.params().time_budget = checker.searchWallBudget(expansions == kUnbounded ? 60.0 : 1.0);
+        search_.params().bounds = checker.gridBounds();
     }
 
     std::optional<double> FrontierCost::pathLength(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)

@@ -25,13 +25,14 @@ namespace ompl_scope
         {
             Eigen::Vector3i c;
             double g;
-            std::int64_t parent;
+            std::int32_t parent;  // index into the node list, -1 at the start
             bool closed;
         };
         struct Open
         {
             double f, g;
             std::int64_t k;
+            std::int32_t node;  // index into the node list (not part of the order)
             bool operator>(const Open &o) const
             {
                 // Ties broken by larger g (deeper first) then key, for determinism and speed.
@@ -41,6 +42,75 @@ namespace ompl_scope
                     return g < o.g;
                 return k > o.k;
             }
+        };
+
+        /* Node lookup over a bounded lattice: one slot per lattice point of the bounds, stamped with
+           the search that wrote it, so a search neither clears nor hashes. The slots are per thread
+           (the cost searches of several planners run on the worker pool) and kept between searches. */
+        /* A lattice point's search state: its node (-1 before first sight) and the cost an edge
+           must beat to reach it (its g while open, -inf once closed or invalid), so that the common
+           case of a neighbour already settled reads this slot alone. */
+        constexpr double kSettled = -std::numeric_limits<double>::infinity();
+        struct Slot
+        {
+            std::uint32_t stamp;
+            std::int32_t node;
+            double gate;
+        };
+        struct DenseSlots
+        {
+            std::vector<Slot> slots;
+            std::uint32_t stamp{0};
+        };
+        thread_local DenseSlots tDense;
+        // Larger lattices (fine steps over large maps) use the hash map: 2 M slots are 32 MB.
+        constexpr std::size_t kDenseMax = std::size_t(1) << 21;
+
+        class DenseIndex
+        {
+        public:
+            DenseIndex(const Eigen::Vector3i &lo, const Eigen::Vector3i &dims) : lo_(lo), dims_(dims)
+            {
+                const std::size_t n = (std::size_t)dims.x() * dims.y() * dims.z();
+                if (tDense.slots.size() < n)
+                    tDense.slots.resize(n, Slot{0, -1, kUnreached});
+                if (++tDense.stamp == 0)
+                {
+                    std::fill(tDense.slots.begin(), tDense.slots.end(), Slot{0, -1, kUnreached});
+                    tDense.stamp = 1;
+                }
+                stamp_ = tDense.stamp;
+                slots_ = tDense.slots.data();  // one thread-local lookup per search, not per node
+            }
+            /** The slot of lattice point c, or nullptr outside the lattice box. */
+            Slot *at(const Eigen::Vector3i &c)
+            {
+                const Eigen::Vector3i d = c - lo_;
+                if ((d.array() < 0).any() || (d.array() >= dims_.array()).any())
+                    return nullptr;
+                Slot &s = slots_[((std::size_t)d.z() * dims_.y() + d.y()) * dims_.x() + d.x()];
+                if (s.stamp != stamp_)
+                    s = {stamp_, -1, kUnreached};
+                return &s;
+            }
+
+        private:
+            Eigen::Vector3i lo_, dims_;
+            std::uint32_t stamp_;
+            Slot *slots_;
+        };
+
+        class HashIndex
+        {
+        public:
+            explicit HashIndex(std::pmr::memory_resource *mr) : map_(mr) { map_.reserve(4096); }
+            Slot *at(const Eigen::Vector3i &c)
+            {
+                return &map_.try_emplace(key(c), Slot{0, -1, kUnreached}).first->second;
+            }
+
+        private:
+            std::pmr::unordered_map<std::int64_t, Slot> map_;
         };
     }  // namespace
 
@@ -64,7 +134,32 @@ namespace ompl_scope
         };
         if (segmentValid_(start, goal))
             return finish(Waypoints{start, goal});
+        // The search's nodes and queue live in one arena released at its end: a node allocation is a
+        // pointer bump instead of a malloc (a bounded search makes tens of thousands).
+        std::pmr::monotonic_buffer_resource arena(1 << 16);
+        if (params_.bounds)
+        {
+            // The lattice points within the bounds, one step of margin on each side so that
+            // rounding in start + step * c never puts a point that passes the bounds test outside.
+            const double h = params_.step;
+            const Eigen::Vector3d lo = ((params_.bounds->min - start) / h).array().floor() - 1.0;
+            const Eigen::Vector3d hi = ((params_.bounds->max - start) / h).array().floor() + 1.0;
+            const Eigen::Vector3d n = (hi - lo).array() + 1.0;
+            if ((n.array() > 0).all() && n.prod() <= (double)kDenseMax)
+            {
+                DenseIndex index(lo.cast<int>(), n.cast<int>());
+                return finish(run(start, goal, index, arena, t0));
+            }
+        }
+        HashIndex index(&arena);
+        return finish(run(start, goal, index, arena, t0));
+    }
 
+    template <class Index>
+    std::optional<Waypoints> PathSearch::run(const Eigen::Vector3d &start, const Eigen::Vector3d &goal, Index &index,
+                                             std::pmr::memory_resource &arena, std::chrono::steady_clock::time_point t0)
+    {
+        using Clock = std::chrono::steady_clock;
         const double h = params_.step, w = params_.heuristic_weight;
         auto pos = [&](const Eigen::Vector3i &c) -> Eigen::Vector3d { return start + h * c.cast<double>(); };
         // The 26 lattice steps and their lengths (each the same product as computed per edge).
@@ -79,69 +174,74 @@ namespace ompl_scope
                         stepLen.push_back(h * nbrs.back().cast<double>().norm());
                     }
 
-        // The search's nodes and queue live in one arena released at its end: a node allocation is a
-        // pointer bump instead of a malloc (a bounded search makes tens of thousands).
-        std::pmr::monotonic_buffer_resource arena(1 << 16);
-        std::pmr::unordered_map<std::int64_t, Node> nodes(&arena);
-        nodes.reserve(4096);
+        std::pmr::vector<Node> nodes(&arena);
+        nodes.reserve(1024);
         std::priority_queue<Open, std::pmr::vector<Open>, std::greater<Open>> open{std::greater<Open>(),
                                                                                    std::pmr::vector<Open>(&arena)};
         const Eigen::Vector3i c0 = Eigen::Vector3i::Zero();
-        nodes[key(c0)] = {c0, 0.0, -1, false};
-        open.push({w * (goal - start).norm(), 0.0, key(c0)});
+        *index.at(c0) = {0, 0, 0.0};
+        nodes.push_back({c0, 0.0, -1, false});
+        open.push({w * (goal - start).norm(), 0.0, key(c0), 0});
 
         while (!open.empty())
         {
             const Open top = open.top();
             open.pop();
-            Node &n = nodes[top.k];
+            Node &n = nodes[(std::size_t)top.node];
             if (n.closed || top.g > n.g)
                 continue;  // stale queue entry
             n.closed = true;
+            index.at(n.c)->gate = kSettled;
             if (++stats_.expansions > params_.max_expansions ||
                 ((stats_.expansions & 63) == 0 &&
                  std::chrono::duration<double>(Clock::now() - t0).count() > params_.time_budget))
             {
                 stats_.budget_exhausted = true;
-                return finish(std::nullopt);
+                return std::nullopt;
             }
             const Eigen::Vector3d p = pos(n.c);
-            if (top.k != key(c0) && (p - goal).norm() <= 1.5 * h && segmentValid_(p, goal))
+            if (top.node != 0 && (p - goal).norm() <= 1.5 * h && segmentValid_(p, goal))
             {
                 Waypoints path{goal};
-                for (std::int64_t k = top.k; k != -1; k = nodes[k].parent)
-                    path.push_back(k == key(c0) ? start : pos(nodes[k].c));
+                for (std::int32_t i = top.node; i != -1; i = nodes[(std::size_t)i].parent)
+                    path.push_back(i == 0 ? start : pos(nodes[(std::size_t)i].c));
                 std::reverse(path.begin(), path.end());
-                return finish(path);
+                return path;
             }
             const Eigen::Vector3i nc = n.c;
             const double ng = n.g;
             for (std::size_t j = 0; j < nbrs.size(); ++j)
             {
                 const Eigen::Vector3i c = nc + nbrs[j];
-                const std::int64_t k = key(c);
                 const double g = ng + stepLen[j];
-                auto it = nodes.find(k);
-                if (it != nodes.end() && (it->second.closed || it->second.g <= g))
-                    continue;
+                Slot *slot = index.at(c);
+                if (slot == nullptr)
+                    continue;  // off the dense lattice: outside the bounds
+                if (slot->gate <= g)
+                    continue;  // closed, invalid, or reached at no more cost
                 const Eigen::Vector3d q = pos(c);
                 if (params_.bounds && !params_.bounds->contains(q))
                     continue;
-                if (it == nodes.end())
+                if (slot->node < 0)
                 {
                     // First sight: its node test, once; a valid node waits unreached (g = inf)
                     // until an edge to it passes.
                     const bool valid = pointValid_(q);
-                    it = nodes.emplace(k, Node{c, valid ? kUnreached : -1.0, -1, !valid}).first;
+                    slot->node = (std::int32_t)nodes.size();
+                    nodes.push_back({c, valid ? kUnreached : -1.0, -1, !valid});
                     if (!valid)
+                    {
+                        slot->gate = kSettled;
                         continue;  // invalid: closed forever
+                    }
                 }
                 if (params_.check_edges ? !segmentValid_(p, q) : !pointValid_(0.5 * (p + q)))
                     continue;
-                it->second = {c, g, top.k, false};
-                open.push({g + w * (goal - q).norm(), g, k});
+                nodes[(std::size_t)slot->node] = {c, g, top.node, false};
+                slot->gate = g;
+                open.push({g + w * (goal - q).norm(), g, key(c), slot->node});
             }
         }
-        return finish(std::nullopt);
+        return std::nullopt;
     }
 }  // namespace ompl_scope

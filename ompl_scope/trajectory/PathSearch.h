@@ -4,6 +4,8 @@
 #include "ompl_scope/trajectory/Validity.h"
 #include "ompl_scope/world/Grid.h"
 
+#include <chrono>
+#include <memory_resource>
 #include <optional>
 #include <vector>
 
@@ -27,7 +29,9 @@ namespace ompl_scope
             pointValid (false, cheaper: at 0.2 m steps the two end spheres plus the midpoint
             sphere cover the swept volume up to a few centimetres). */
         bool check_edges{true};
-        /** \brief Optional search bounds: nodes outside are never generated. */
+        /** \brief Optional search bounds: nodes outside are never generated. With bounds whose
+            lattice has at most 2 M points, nodes are found through a dense per-thread index over
+            them instead of a hash map (the same search, cheaper lookups). */
         std::optional<Box3> bounds;
     };
 
@@ -63,6 +67,10 @@ namespace ompl_scope
         PathSearchParams &params() { return params_; }
 
     private:
+        /** The search proper, over a node index (dense over the bounds, or hashed). */
+        template <class Index>
+        std::optional<Waypoints> run(const Eigen::Vector3d &start, const Eigen::Vector3d &goal, Index &index,
+                                     std::pmr::memory_resource &arena, std::chrono::steady_clock::time_point t0);
         PointValidFn pointValid_;
         SegmentValidFn segmentValid_;
         PathSearchParams params_;

@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <random>
+#include <thread>
 
 using namespace ompl_scope;
 
@@ -91,6 +92,118 @@ TEST(PathSearch, FailsWithinBudgetWhenGoalEnclosed)
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     EXPECT_FALSE(search.search({2, 2, 1.5}, g));
     EXPECT_LE(search.stats().expansions, p.max_expansions);
+}
+
+namespace
+{
+    // A room of random pillars (seeded) in the wall world: many detours for the lattice.
+    BoxWorld pillarWorld()
+    {
+        BoxWorld w = wallWorld();
+        std::mt19937 rng(3);
+        std::uniform_real_distribution<double> ux(1.0, 19.0), uy(0.5, 9.5);
+        for (int i = 0; i < 40; ++i)
+        {
+            const Eigen::Vector3d c(ux(rng), uy(rng), 1.5);
+            w.boxes.push_back({c - Eigen::Vector3d(0.3, 0.3, 2.0), c + Eigen::Vector3d(0.3, 0.3, 2.0)});
+        }
+        return w;
+    }
+    std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> pillarQueries(const BoxWorld &w)
+    {
+        std::mt19937 rng(11);
+        std::uniform_real_distribution<double> ux(0.5, 19.5), uy(0.5, 9.5), uz(0.5, 2.5);
+        std::vector<std::pair<Eigen::Vector3d, Eigen::Vector3d>> q;
+        while (q.size() < 40)
+        {
+            const Eigen::Vector3d a(ux(rng), uy(rng), uz(rng)), b(ux(rng), uy(rng), uz(rng));
+            if (w.point(a) && w.point(b))
+                q.emplace_back(a, b);
+        }
+        return q;
+    }
+}  // namespace
+
+// Bounds whose every test fails outside (the map's grid, as the planners pass) change nothing but
+// the node index: the dense per-thread one finds the paths of the hashed one, expansion for
+// expansion, with a greedy weight and a budget (FUEL's cost searches) and with plain A*.
+TEST(PathSearch, BoundedByWhereTestsFailItFindsTheUnboundedPaths)
+{
+    const BoxWorld w = pillarWorld();
+    for (const double weight : {1.0, 1e4})
+    {
+        PathSearchParams p;
+        p.step = 0.4;
+        p.heuristic_weight = weight;
+        p.max_expansions = 600;
+        p.check_edges = false;
+        p.time_budget = 1e9;
+        PathSearch hashed(w.pointFn(), w.segmentFn(), p);
+        p.bounds = w.bounds;
+        PathSearch dense(w.pointFn(), w.segmentFn(), p);
+        int found = 0, exhausted = 0;
+        for (const auto &[a, b] : pillarQueries(w))
+        {
+            const auto r0 = hashed.search(a, b);
+            const auto r1 = dense.search(a, b);
+            ASSERT_EQ(r0.has_value(), r1.has_value());
+            EXPECT_EQ(hashed.stats().expansions, dense.stats().expansions);
+            if (r0)
+            {
+                ASSERT_EQ(r0->size(), r1->size());
+                for (std::size_t i = 0; i < r0->size(); ++i)
+                    EXPECT_EQ((*r0)[i], (*r1)[i]);
+            }
+            found += r0.has_value();
+            exhausted += hashed.stats().budget_exhausted;
+        }
+        EXPECT_GT(found, 10);  // the comparison covers found paths...
+        if (weight > 1.0)
+            EXPECT_GT(exhausted, 0);  // ...and searches stopped by their budget
+    }
+}
+
+// The dense index is per thread and reused from search to search: searches on two threads at once
+// give what the same searches give one after another.
+TEST(PathSearch, DenseSearchesOnTwoThreadsMatchOneThread)
+{
+    const BoxWorld w = pillarWorld();
+    const auto queries = pillarQueries(w);
+    PathSearchParams p;
+    p.step = 0.4;
+    p.max_expansions = 2000;
+    p.time_budget = 1e9;
+    p.bounds = w.bounds;
+    auto lengths = [&](std::size_t from, std::size_t step)
+    {
+        PathSearch s(w.pointFn(), w.segmentFn(), p);
+        std::vector<double> out(queries.size(), -1.0);
+        for (std::size_t i = from; i < queries.size(); i += step)
+            if (const auto r = s.search(queries[i].first, queries[i].second))
+                out[i] = pathLength(*r);
+        return out;
+    };
+    const std::vector<double> serial = lengths(0, 1);
+    std::vector<double> even, odd;
+    std::thread t0([&] { even = lengths(0, 2); }), t1([&] { odd = lengths(1, 2); });
+    t0.join();
+    t1.join();
+    for (std::size_t i = 0; i < queries.size(); ++i)
+        EXPECT_EQ(serial[i], i % 2 ? odd[i] : even[i]) << "query " << i;
+}
+
+// Bounds keep the lattice inside them: with the way round the wall outside, no path.
+TEST(PathSearch, BoundsKeepNodesInside)
+{
+    BoxWorld w = wallWorld();
+    PathSearchParams p;
+    p.time_budget = 2.0;
+    p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap is at y in [8.5, 10]
+    PathSearch search(w.pointFn(), w.segmentFn(), p);
+    EXPECT_FALSE(search.search({2, 2, 1.5}, {18, 2, 1.5}));
+    p.bounds->max.y() = 10.0;
+    PathSearch wide(w.pointFn(), w.segmentFn(), p);
+    EXPECT_TRUE(wide.search({2, 2, 1.5}, {18, 2, 1.5}));
 }
 
 TEST(Shortcut, NeverInvalidAndDeterministic)

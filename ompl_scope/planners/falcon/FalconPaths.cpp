@@ -6,12 +6,13 @@ namespace ompl_scope
 {
     namespace
     {
-        PathSearchParams params(double step, std::size_t expansions)
+        PathSearchParams params(double step, std::size_t expansions, const Box3 &grid)
         {
             PathSearchParams p;
             p.step = step;
             p.max_expansions = expansions;
             p.time_budget = 1e6;  // counts only: deterministic
+            p.bounds = grid;      // every test below fails outside the grid
             return p;
         }
     }  // namespace
@@ -24,11 +25,11 @@ namespace ompl_scope
       , free_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
               [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
               { return checker.segmentFreeInGrid(a, b); },
-              params(3 * checker.resolution(), budgets.free))
+              params(3 * checker.resolution(), budgets.free, checker.gridBounds()))
       , coarse_([&checker](const Eigen::Vector3d &p) { return checker.isFreeInGrid(p); },
                 [&checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
                 { return checker.segmentFreeInGrid(a, b); },
-                params(10 * checker.resolution(), budgets.coarse))
+                params(10 * checker.resolution(), budgets.coarse, checker.gridBounds()))
       , mixed_([&map](const Eigen::Vector3d &p) { return map.stateAt(p) != Voxel::Occupied; },
                [&map](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
                {
@@ -39,7 +40,7 @@ namespace ompl_scope
                            return false;
                    return true;
                },
-               params(3 * checker.resolution(), budgets.mixed))
+               params(3 * checker.resolution(), budgets.mixed, checker.gridBounds()))
     {
     }
 

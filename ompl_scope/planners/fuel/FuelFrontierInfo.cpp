@@ -23,6 +23,7 @@ namespace ompl_scope
         search_.params().check_edges = false;
         // Bounded by expansions so that deterministic runs repeat; the wall budget is a guard only.
         search_.params().time_budget = checker.searchWallBudget(1.0);
+        search_.params().bounds = checker.gridBounds();
     }
 
     double FuelPathCost::length(const Eigen::Vector3d &a, const Eigen::Vector3d &b, Waypoints *path)
