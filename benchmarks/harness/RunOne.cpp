@@ -73,6 +73,7 @@ namespace ompl_scope
                 run["path_brakes INTEGER"] = std::to_string(r.path_brakes);
                 run["frontier_cells_left INTEGER"] = std::to_string(r.frontier_cells_left);
                 run["loiters INTEGER"] = std::to_string(r.loiters);
+                run["alternations INTEGER"] = std::to_string(r.alternations);
                 run["peak_rss_mb REAL"] = num(r.peak_rss_mb);
                 run["run_index INTEGER"] = std::to_string(job.run);
                 run["run_seed INTEGER"] = std::to_string(job.seed);

@@ -120,6 +120,7 @@ namespace ompl_scope
         o << "  \"frontier_cells_left\": " << r.frontier_cells_left << ",\n";
         o << "  \"frontier_clusters_left\": " << r.frontier_clusters_left << ",\n";
         o << "  \"loiters\": " << r.loiters << ",\n";
+        o << "  \"alternations\": " << r.alternations << ",\n";
         o << "  \"spins\": " << r.spins << ",\n";
         o << "  \"wall_time_s\": " << num(r.wall_time_s) << ",\n";
         o << "  \"realtime_factor\": " << num(r.wall_time_s > 0 ? r.exploration_time_s / r.wall_time_s : 0) << ",\n";

@@ -115,6 +115,8 @@ namespace ompl_scope
         std::size_t spins{0};
         /** \brief Areas blacklisted because goals kept circling them without progress. */
         std::size_t loiters{0};
+        /** \brief Times goals alternated between two spots without progress (one held back). */
+        std::size_t alternations{0};
         /** \brief Goals the trajectory stage could not reach (blacklisted). */
         std::size_t failed_goals{0};
         /** \brief Times the map showed the rest of the flight blocked (the path was re-planned or the vehicle braked). */

@@ -1,9 +1,10 @@
-/* ompl_scope: the "circling one spot" test on a planner's recent goals, shared by the simulator's
-   livelock guard. */
+/* ompl_scope: the "circling one spot" and "alternating between two spots" tests on a planner's
+   recent goals, shared by the simulator's livelock guard. */
 #pragma once
 
 #include <Eigen/Core>
 
+#include <optional>
 #include <utility>
 #include <vector>
 
@@ -14,4 +15,11 @@ namespace ompl_scope
         their mean. */
     bool goalsCircleOneSpot(const std::vector<std::pair<Eigen::Vector3d, double>> &goals, double coverage,
                             double radius, double gain);
+
+    /** \brief The two spots, the last goal's first, when goals (as above; at least 4) alternate
+        between them: the coverage grew less than gain since the first goal, the goals at even and
+        at odd places each lie within radius of their mean, and the two means lie more than twice
+        radius apart (closer ones are one spot). Else nullopt. */
+    std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> goalsAlternate(
+        const std::vector<std::pair<Eigen::Vector3d, double>> &goals, double coverage, double radius, double gain);
 }  // namespace ompl_scope

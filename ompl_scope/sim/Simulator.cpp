@@ -260,6 +260,7 @@ namespace ompl_scope
         start.time = t + a.lead;
         st.timer.clear();
         const auto tPlan = Clock::now();
+        blacklist_.expire(t);
         PlanningContext ctx{problem_,
                             *map_,
                             *frontier_,
@@ -348,14 +349,27 @@ namespace ompl_scope
         if ((newGoal - st.goal).norm() <= 0.3 && !st.goalVisited)
             return true;
         st.recentGoals.emplace_back(newGoal, map_->coverage());
-        if (!loitering(st.recentGoals))
+        if (loitering(st.recentGoals))
+        {
+            // A livelock: goals keep circling one spot without progress.
+            Eigen::Vector3d m = Eigen::Vector3d::Zero();
+            for (const auto &g : st.recentGoals)
+                m += g.first;
+            blacklist_.add(m / (double)st.recentGoals.size(), options_.loiter_radius);
+            ++st.res.loiters;
+        }
+        else if (const auto spots = st.recentGoals.size() >= (std::size_t)std::max(2, options_.loiter_goals) ?
+                                        goalsAlternate(st.recentGoals, map_->coverage(), options_.loiter_radius,
+                                                       options_.loiter_gain) :
+                                        std::nullopt)
+        {
+            // Goals flip between two spots and the vehicle, turned back each time, reaches neither:
+            // the spot it is leaving waits, so that it flies to the one it has.
+            blacklist_.add(spots->second, options_.loiter_radius, st.t + options_.alternation_hold_s);
+            ++st.res.alternations;
+        }
+        else
             return true;
-        // A livelock: goals keep circling one spot without progress.
-        Eigen::Vector3d m = Eigen::Vector3d::Zero();
-        for (const auto &g : st.recentGoals)
-            m += g.first;
-        blacklist_.add(m / (double)st.recentGoals.size(), options_.loiter_radius);
-        ++st.res.loiters;
         st.recentGoals.clear();
         if (st.loiterStreak > 0 && map_->coverage() - st.loiterStreakCoverage >= options_.loiter_gain)
             st.loiterStreak = 0;

@@ -44,6 +44,12 @@ namespace ompl_scope
         double loiter_radius{1.5};
         /** \brief Coverage gain (m^3) that counts as progress over loiter_goals goals. */
         double loiter_gain{2.0};
+        /** \brief Alternation guard: when the last loiter_goals goals alternate between two spots
+            (each goal within loiter_radius of its spot, the spots more than twice that apart) and
+            coverage grew less than loiter_gain over them, the spot the vehicle is leaving is
+            blacklisted for this long (s), so that it flies the goal it has (the spot is a frontier
+            still, targeted again once the hold is over). */
+        double alternation_hold_s{30.0};
         /** \brief End the run as a livelock when the guard fires this many times in a row with less
             than loiter_gain of coverage gained since the first of them (the planner ignores the
             blacklisted area and keeps coming back). */

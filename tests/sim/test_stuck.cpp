@@ -66,27 +66,36 @@ namespace
         return p;
     }
 
-    /** Returns the given goals in turn whatever the map, the blacklist or the vehicle do: a
-        planner that insists. */
+    /** Returns the given goals in turn whatever the map or the vehicle do: a planner that insists.
+        With honourBlacklist it passes over the goals the blacklist holds, as every planner does. */
     class ScriptedPlanner : public ExplorationPlanner
     {
     public:
         ScriptedPlanner(const ompl::base::SpaceInformationPtr &si, std::vector<Eigen::Vector3d> goals,
-                        bool keepAfterFirst)
-          : ExplorationPlanner(si, "scripted"), goals_(std::move(goals)), keep_(keepAfterFirst)
+                        bool keepAfterFirst, bool honourBlacklist = false)
+          : ExplorationPlanner(si, "scripted")
+          , goals_(std::move(goals))
+          , keep_(keepAfterFirst)
+          , honour_(honourBlacklist)
         {
         }
-        PlanResult plan(const PlanningContext & /*ctx*/) override
+        PlanResult plan(const PlanningContext &ctx) override
         {
             if (keep_ && calls_ > 0)
                 return PlanResult::keep();
+            for (std::size_t tries = 0; tries + 1 < goals_.size(); ++tries)
+            {
+                if (!honour_ || !ctx.blacklist.contains(goals_[(std::size_t)calls_ % goals_.size()]))
+                    break;
+                ++calls_;
+            }
             return PlanResult::makeGoal(goals_[(std::size_t)calls_++ % goals_.size()], 0.0);
         }
         void resetExploration() override { calls_ = 0; }
 
     private:
         std::vector<Eigen::Vector3d> goals_;
-        bool keep_;
+        bool keep_, honour_;
         int calls_{0};
     };
 
@@ -112,10 +121,19 @@ namespace
         return out;
     }
 
-    PlannerFactory scripted(std::vector<Eigen::Vector3d> goals, bool keepAfterFirst = false)
+    PlannerFactory scripted(std::vector<Eigen::Vector3d> goals, bool keepAfterFirst = false,
+                            bool honourBlacklist = false)
     {
-        return [goals, keepAfterFirst](ExplorationSetup &s)
-        { return std::make_shared<ScriptedPlanner>(s.getSpaceInformation(), goals, keepAfterFirst); };
+        return [goals, keepAfterFirst, honourBlacklist](ExplorationSetup &s)
+        { return std::make_shared<ScriptedPlanner>(s.getSpaceInformation(), goals, keepAfterFirst, honourBlacklist); };
+    }
+
+    double closestApproach(const ExplorationResult &r, const Eigen::Vector3d &p)
+    {
+        double d = 1e9;
+        for (const auto &s : r.trajectory)
+            d = std::min(d, (s.p - p).norm());
+        return d;
     }
 
     PlannerFactory byName(const std::string &name)
@@ -265,6 +283,48 @@ TEST(Stuck, AlternatingGoalsEndAsLivelock)
     EXPECT_EQ(o.result.failed_goals, 0u);
     EXPECT_LT(o.result.exploration_time_s, 60.0);
     EXPECT_EQ(o.result.collisions, 0u);
+}
+
+// (c'') Two goals 3.2 m apart in turn, both in view from the start, switched at every planning
+// call: the vehicle is turned back at each switch and no frontier is cleared. The alternation guard
+// holds back the spot the vehicle is leaving; a planner that honours the blacklist then keeps the
+// other goal (several goals in a row at one spot) and the vehicle gets there. With a hold of 0 the
+// goals keep alternating to the end. Either way the script comes back for ever and the guard's
+// streak ends the run as a livelock, well before the no-progress timeout.
+TEST(Stuck, GoalsFlippingBetweenTwoSpotsHoldOneBack)
+{
+    const Problem p = twoRooms(0.24);
+    const Eigen::Vector3d a(1.6, -1.6, 1.0), b(1.6, 1.6, 1.0);
+    // The longest run of consecutive goals at one spot, and that spot.
+    auto longestStay = [](const ExplorationResult &r)
+    {
+        std::size_t best = 0, run = 0;
+        Eigen::Vector3d spot = Eigen::Vector3d::Zero();
+        for (std::size_t i = 0; i < r.goals.size(); ++i)
+        {
+            run = i > 0 && (r.goals[i].p - r.goals[i - 1].p).norm() < 0.3 ? run + 1 : 1;
+            if (run > best)
+                best = run, spot = r.goals[i].p;
+        }
+        return std::make_pair(best, spot);
+    };
+
+    const Outcome o = explore(p, scripted({a, b}, false, /*honourBlacklist=*/true));
+    const ExplorationResult &r = o.result;
+    EXPECT_GE(r.alternations, 1u);
+    const auto [stay, spot] = longestStay(r);
+    EXPECT_GE(stay, 3u);
+    EXPECT_LT(closestApproach(r, spot), 0.3);
+    EXPECT_EQ(r.terminated_by, "livelock");
+    EXPECT_LT(r.exploration_time_s, SimOptions().no_progress_timeout_s);
+    EXPECT_EQ(r.collisions, 0u);
+
+    SimOptions noHold;
+    noHold.alternation_hold_s = 0.0;
+    const Outcome f = explore(p, scripted({a, b}, false, true), noHold);
+    EXPECT_GE(f.result.alternations, 1u);
+    EXPECT_EQ(longestStay(f.result).first, 1u);  // strictly alternating to the end
+    EXPECT_EQ(f.result.terminated_by, "livelock");
 }
 
 // A planner that answers Keep for ever once it has arrived: coverage stops growing and the run
