@@ -44,19 +44,20 @@ namespace ompl_scope
             }
         };
 
-        /* Node lookup over a bounded lattice: one slot per lattice point of the bounds, stamped with
-           the search that wrote it, so a search neither clears nor hashes. The slots are per thread
-           (the cost searches of several planners run on the worker pool) and kept between searches. */
         /* A lattice point's search state: its node (-1 before first sight) and the cost an edge
            must beat to reach it (its g while open, -inf once closed or invalid), so that the common
            case of a neighbour already settled reads this slot alone. */
         constexpr double kSettled = -std::numeric_limits<double>::infinity();
         struct Slot
         {
-            std::uint32_t stamp;
+            std::uint32_t stamp;  // the dense index's search that wrote it
             std::int32_t node;
             double gate;
         };
+
+        /* Slots over a bounded lattice: one per lattice point of the bounds, stamped with the search
+           that wrote it, so a search neither clears nor hashes. They are per thread (the cost
+           searches of several planners run on the worker pool) and kept between searches. */
         struct DenseSlots
         {
             std::vector<Slot> slots;
