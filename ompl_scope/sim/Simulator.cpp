@@ -96,6 +96,15 @@ namespace ompl_scope
                goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
     }
 
+    std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> Simulator::alternating(
+        const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const
+    {
+        // The same window as loitering() (which has trimmed it to loiter_goals).
+        if (goals.size() < (std::size_t)std::max(2, options_.loiter_goals))
+            return std::nullopt;
+        return goalsAlternate(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
+    }
+
     /** The loop's state across control cycles: the flight, the goal being flown to, the planner's
         clock, and the guards' counters. */
     struct Simulator::RunState
@@ -358,10 +367,7 @@ namespace ompl_scope
             blacklist_.add(m / (double)st.recentGoals.size(), options_.loiter_radius);
             ++st.res.loiters;
         }
-        else if (const auto spots = st.recentGoals.size() >= (std::size_t)std::max(2, options_.loiter_goals) ?
-                                        goalsAlternate(st.recentGoals, map_->coverage(), options_.loiter_radius,
-                                                       options_.loiter_gain) :
-                                        std::nullopt)
+        else if (const auto spots = alternating(st.recentGoals))
         {
             // Goals flip between two spots and the vehicle, turned back each time, reaches neither:
             // the spot it is leaving waits, so that it flies to the one it has.

@@ -13,6 +13,7 @@
 
 #include <functional>
 #include <memory>
+#include <optional>
 
 namespace ompl_scope
 {
@@ -115,6 +116,8 @@ namespace ompl_scope
         void fly(RunState &st);
         void initialObservation();
         bool loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
+        std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> alternating(
+            const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
         std::size_t auditSegment(const Eigen::Vector3d &a, const Eigen::Vector3d &b, bool &inCollision) const;
 
         Problem problem_;
