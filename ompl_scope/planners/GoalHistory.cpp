@@ -4,16 +4,17 @@ namespace ompl_scope
 {
     namespace
     {
-        /** Mean of the goals at places first, first + 2, ..., when each lies within radius of it. */
+        /** Mean of the goals at places first, first + step, ..., when each lies within radius of it
+            (the one spot they circle). */
         std::optional<Eigen::Vector3d> spotOf(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
-                                              std::size_t first, double radius)
+                                              std::size_t first, std::size_t step, double radius)
         {
             Eigen::Vector3d m = Eigen::Vector3d::Zero();
             int n = 0;
-            for (std::size_t i = first; i < goals.size(); i += 2, ++n)
+            for (std::size_t i = first; i < goals.size(); i += step, ++n)
                 m += goals[i].first;
             m /= (double)n;
-            for (std::size_t i = first; i < goals.size(); i += 2)
+            for (std::size_t i = first; i < goals.size(); i += step)
                 if ((goals[i].first - m).norm() > radius)
                     return std::nullopt;
             return m;
@@ -26,7 +27,7 @@ namespace ompl_scope
         if (goals.size() < 4 || coverage - goals.front().second >= gain)
             return std::nullopt;
         const std::size_t last = goals.size() - 1;
-        const auto mine = spotOf(goals, last % 2, radius), other = spotOf(goals, 1 - last % 2, radius);
+        const auto mine = spotOf(goals, last % 2, 2, radius), other = spotOf(goals, 1 - last % 2, 2, radius);
         if (!mine || !other || (*mine - *other).norm() <= 2 * radius)
             return std::nullopt;
         return std::make_pair(*mine, *other);
@@ -37,13 +38,6 @@ namespace ompl_scope
     {
         if (goals.empty() || coverage - goals.front().second >= gain)
             return false;
-        Eigen::Vector3d m = Eigen::Vector3d::Zero();
-        for (const auto &g : goals)
-            m += g.first;
-        m /= (double)goals.size();
-        for (const auto &g : goals)
-            if ((g.first - m).norm() > radius)
-                return false;
-        return true;
+        return spotOf(goals, 0, 1, radius).has_value();
     }
 }  // namespace ompl_scope
