@@ -134,6 +134,28 @@ TEST(FuelFrontierInfo, FollowsTheSplitAndUpdatesIncrementally)
         if (e.id == id)
             for (const auto &v : e.views)
                 EXPECT_FALSE(w.blacklist.contains(v.position));
+    // Blacklisting another viewpoint of a kept entry (a refinement's goal that failed) keeps the
+    // entry and its pair costs, without that viewpoint.
+    fis.updateCosts(cost);
+    std::size_t k = 0;
+    while (k < fis.entries().size() && fis.entries()[k].views.size() < 2)
+        ++k;
+    ASSERT_LT(k, fis.entries().size());
+    const int keptId = fis.entries()[k].id;
+    const std::size_t before = fis.entries()[k].views.size();
+    const Eigen::Vector3d second = fis.entries()[k].views[1].position;
+    w.blacklist.add(second, 0.01);
+    st = fis.syncEntries(w.frontier, w.blacklist);
+    EXPECT_EQ(st.removed, 0u);
+    EXPECT_EQ(st.added, 0u);
+    EXPECT_EQ(fis.updateCosts(cost), 0u);
+    for (const auto &e : fis.entries())
+        if (e.id == keptId)
+        {
+            EXPECT_EQ(e.views.size(), before - 1);
+            for (const auto &v : e.views)
+                EXPECT_FALSE(w.blacklist.contains(v.position));
+        }
     // FUEL's covered check: a cluster that lost its cells.
     const auto &e0 = fis.entries().back();
     EXPECT_FALSE(fis.anyCovered(w.frontier, e0.box, 0.2));

@@ -91,9 +91,15 @@ namespace ompl_scope
             // An entry stays while its cluster is unchanged and its top viewpoint is usable.
             if (it != old.end() && !blacklist.contains(prev[it->second].views.front().position))
             {
+                // Its pair costs (top viewpoint to top viewpoint) stand; the other viewpoints a
+                // failed goal has blacklisted since are dropped, so that no refinement picks them.
+                Entry &e = prev[it->second];
+                e.views.erase(std::remove_if(e.views.begin() + 1, e.views.end(),
+                                             [&](const Viewpoint &v) { return blacklist.contains(v.position); }),
+                              e.views.end());
                 kept.insert(c.id);
                 slot_[c.id] = entries_.size();
-                entries_.push_back(std::move(prev[it->second]));
+                entries_.push_back(std::move(e));
                 continue;
             }
             Entry e;
