@@ -33,11 +33,11 @@ namespace ompl_scope
         return std::make_pair(*mine, *other);
     }
 
-    bool goalsCircleOneSpot(const std::vector<std::pair<Eigen::Vector3d, double>> &goals, double coverage,
-                            double radius, double gain)
+    std::optional<Eigen::Vector3d> goalsCircleOneSpot(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                      double coverage, double radius, double gain)
     {
         if (goals.empty() || coverage - goals.front().second >= gain)
-            return false;
-        return spotOf(goals, 0, 1, radius).has_value();
+            return std::nullopt;
+        return spotOf(goals, 0, 1, radius);
     }
 }  // namespace ompl_scope

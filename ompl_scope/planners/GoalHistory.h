@@ -10,11 +10,11 @@
 
 namespace ompl_scope
 {
-    /** \brief True when goals (position, coverage when it was set; oldest first) is not empty, the
-        coverage grew less than gain since the first of them, and every one lies within radius of
-        their mean. */
-    bool goalsCircleOneSpot(const std::vector<std::pair<Eigen::Vector3d, double>> &goals, double coverage,
-                            double radius, double gain);
+    /** \brief The spot (the goals' mean) when goals (position, coverage when it was set; oldest
+        first) is not empty, the coverage grew less than gain since the first of them, and every one
+        lies within radius of their mean. Else nullopt. */
+    std::optional<Eigen::Vector3d> goalsCircleOneSpot(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                      double coverage, double radius, double gain);
 
     /** \brief The two spots, the last goal's first, when goals (as above; at least 4) alternate
         between them: the coverage grew less than gain since the first goal, the goals at even and

@@ -87,13 +87,18 @@ namespace ompl_scope
         return episodes;
     }
 
-    bool Simulator::loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const
+    std::optional<Eigen::Vector3d> Simulator::loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                        const Eigen::Vector3d &vehicle) const
     {
         const std::size_t k = (std::size_t)std::max(2, options_.loiter_goals);
         if (goals.size() > k)
             goals.erase(goals.begin(), goals.end() - k);
-        return goals.size() >= k &&
-               goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
+        if (goals.size() < k)
+            return std::nullopt;
+        const auto spot = goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
+        if (!spot || (vehicle - *spot).norm() > 2 * options_.loiter_radius)
+            return std::nullopt;
+        return spot;
     }
 
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> Simulator::alternating(
@@ -358,13 +363,10 @@ namespace ompl_scope
         if ((newGoal - st.goal).norm() <= 0.3 && !st.goalVisited)
             return true;
         st.recentGoals.emplace_back(newGoal, map_->coverage());
-        if (loitering(st.recentGoals))
+        if (const auto spot = loitering(st.recentGoals, st.flight.peek(st.t).p))
         {
-            // A livelock: goals keep circling one spot without progress.
-            Eigen::Vector3d m = Eigen::Vector3d::Zero();
-            for (const auto &g : st.recentGoals)
-                m += g.first;
-            blacklist_.add(m / (double)st.recentGoals.size(), options_.loiter_radius);
+            // A livelock: goals keep circling the spot the vehicle is at, without progress.
+            blacklist_.add(*spot, options_.loiter_radius);
             ++st.res.loiters;
         }
         else if (const auto spots = alternating(st.recentGoals))

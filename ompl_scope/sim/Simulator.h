@@ -39,7 +39,9 @@ namespace ompl_scope
         /** \brief Livelock guard: when this many consecutive goals lie within loiter_radius of
             their mean and coverage grew less than loiter_gain over them, the area is blacklisted.
             A goal counts when it differs from the current one by more than 0.3 m, or when it
-            repeats a goal the vehicle has already reached and sensed from. */
+            repeats a goal the vehicle has already reached and sensed from. The vehicle must be
+            within twice loiter_radius of the spot: goals that shift about a spot still far ahead
+            (a viewpoint re-picked on each replan) are a flight towards it, not a loop. */
         int loiter_goals{6};
         /** \brief Radius of a loitering area (m). */
         double loiter_radius{1.5};
@@ -115,7 +117,8 @@ namespace ompl_scope
         bool guardLoiter(RunState &st, const Eigen::Vector3d &newGoal);
         void fly(RunState &st);
         void initialObservation();
-        bool loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
+        std::optional<Eigen::Vector3d> loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                 const Eigen::Vector3d &vehicle) const;
         std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> alternating(
             const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;
         std::size_t auditSegment(const Eigen::Vector3d &a, const Eigen::Vector3d &b, bool &inCollision) const;

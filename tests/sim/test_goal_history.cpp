@@ -29,7 +29,7 @@ TEST(GoalHistory, AlternationBetweenTwoFarSpotsIsFoundWithTheLastGoalsSpotFirst)
     ASSERT_TRUE(spots);
     EXPECT_LT((spots->first - b).norm(), 1e-9);  // the last goal is b's
     EXPECT_LT((spots->second - (a + Eigen::Vector3d(0.5, 0.4, 0) / 3.0)).norm(), 1e-9);
-    EXPECT_FALSE(goalsCircleOneSpot(g, 101.0, 1.5, 2.0));  // two spots are not one
+    EXPECT_FALSE(goalsCircleOneSpot(g, 101.0, 1.5, 2.0).has_value());  // two spots are not one
 }
 
 TEST(GoalHistory, AlternationNeedsNoProgressTwoSeparateSpotsAndFourGoals)

@@ -285,6 +285,34 @@ TEST(Stuck, AlternatingGoalsEndAsLivelock)
     EXPECT_EQ(o.result.collisions, 0u);
 }
 
+// (c*) Goals re-picked about one spot at every planning call (every 0.05 s) while the vehicle is
+// still 4 m away: a flight towards the spot, not a loop, so the one-spot guard waits until the
+// vehicle is within twice loiter_radius of it. Then the script's insistence is a loop, and the
+// run ends as a livelock with the vehicle there, not on the way.
+TEST(Stuck, GoalsShiftingAboutAFarSpotAreAFlightNotALoiter)
+{
+    Problem p = twoRooms(0.24);
+    p.start = {-1.5, 1.5, 1.0};
+    const Eigen::Vector3d s(1.3, -1.3, 1.0);
+    const std::vector<Eigen::Vector3d> goals{s + Eigen::Vector3d(0.4, 0, 0), s + Eigen::Vector3d(0, 0.4, 0),
+                                             s + Eigen::Vector3d(-0.4, -0.4, 0)};
+    const PlannerFactory make = [goals](ExplorationSetup &e)
+    {
+        auto planner = std::make_shared<ScriptedPlanner>(e.getSpaceInformation(), goals, false);
+        planner->setReplanPeriod(0.05);
+        return planner;
+    };
+    const Outcome o = explore(p, make);
+    const ExplorationResult &r = o.result;
+    const SimOptions d;
+    EXPECT_EQ(r.terminated_by, "livelock");
+    EXPECT_GE(r.loiters, (std::size_t)d.max_loiters);
+    ASSERT_FALSE(r.trajectory.empty());
+    EXPECT_LT((r.trajectory.back().p - s).norm(), 1.0);  // it got there (without the wait: 2.9 m off)
+    EXPECT_GT(r.goals.size(), (std::size_t)(d.max_loiters * d.loiter_goals));
+    EXPECT_EQ(r.collisions, 0u);
+}
+
 // (c'') Two goals 3.2 m apart in turn, both in view from the start, switched at every planning
 // call: the vehicle is turned back at each switch and no frontier is cleared. The alternation guard
 // holds back the spot the vehicle is leaving; a planner that honours the blacklist then keeps the
