@@ -87,13 +87,10 @@ namespace ompl_scope
         return episodes;
     }
 
-    std::optional<Eigen::Vector3d> Simulator::loitering(std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+    std::optional<Eigen::Vector3d> Simulator::loitering(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
                                                         const Eigen::Vector3d &vehicle) const
     {
-        const std::size_t k = (std::size_t)std::max(2, options_.loiter_goals);
-        if (goals.size() > k)
-            goals.erase(goals.begin(), goals.end() - k);
-        if (goals.size() < k)
+        if (goals.size() < (std::size_t)std::max(2, options_.loiter_goals))
             return std::nullopt;
         const auto spot = goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
         if (!spot || (vehicle - *spot).norm() > 2 * options_.loiter_radius)
@@ -104,7 +101,6 @@ namespace ompl_scope
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> Simulator::alternating(
         const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const
     {
-        // The same window as loitering() (which has trimmed it to loiter_goals).
         if (goals.size() < (std::size_t)std::max(2, options_.loiter_goals))
             return std::nullopt;
         return goalsAlternate(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
@@ -362,7 +358,11 @@ namespace ompl_scope
         // the tightest loop of all.
         if ((newGoal - st.goal).norm() <= 0.3 && !st.goalVisited)
             return true;
+        // Both tests read the same window: the last loiter_goals goals.
         st.recentGoals.emplace_back(newGoal, map_->coverage());
+        const std::size_t window = (std::size_t)std::max(2, options_.loiter_goals);
+        if (st.recentGoals.size() > window)
+            st.recentGoals.erase(st.recentGoals.begin(), st.recentGoals.end() - window);
         if (const auto spot = loitering(st.recentGoals, st.flight.peek(st.t).p))
         {
             // A livelock: goals keep circling the spot the vehicle is at, without progress.

@@ -26,7 +26,6 @@ namespace ompl_scope
             Eigen::Vector3i c;
             double g;
             std::int32_t parent;  // index into the node list, -1 at the start
-            bool closed;
         };
         struct Open
         {
@@ -45,8 +44,8 @@ namespace ompl_scope
         };
 
         /* A lattice point's search state: its node (-1 before first sight) and the cost an edge
-           must beat to reach it (its g while open, -inf once closed or invalid), so that the common
-           case of a neighbour already settled reads this slot alone. */
+           must beat to reach it (its g while open, -inf once closed, invalid or outside the
+           bounds), so that the common case of a neighbour already settled reads this slot alone. */
         constexpr double kSettled = -std::numeric_limits<double>::infinity();
         struct Slot
         {
@@ -181,7 +180,7 @@ namespace ompl_scope
                                                                                    std::pmr::vector<Open>(&arena)};
         const Eigen::Vector3i c0 = Eigen::Vector3i::Zero();
         *index.at(c0) = {0, 0, 0.0};
-        nodes.push_back({c0, 0.0, -1, false});
+        nodes.push_back({c0, 0.0, -1});
         open.push({w * (goal - start).norm(), 0.0, key(c0), 0});
 
         while (!open.empty())
@@ -189,9 +188,10 @@ namespace ompl_scope
             const Open top = open.top();
             open.pop();
             Node &n = nodes[(std::size_t)top.node];
-            if (n.closed || top.g > n.g)
-                continue;  // stale queue entry
-            n.closed = true;
+            // A node is pushed only at a g below its slot's gate, and closing it settles the gate,
+            // so every entry but the one of its least g is stale: the slot alone says closed.
+            if (top.g > n.g)
+                continue;
             index.at(n.c)->gate = kSettled;
             if (++stats_.expansions > params_.max_expansions ||
                 ((stats_.expansions & 63) == 0 &&
@@ -222,14 +222,17 @@ namespace ompl_scope
                     continue;  // closed, invalid, or reached at no more cost
                 const Eigen::Vector3d q = pos(c);
                 if (params_.bounds && !params_.bounds->contains(q))
+                {
+                    slot->gate = kSettled;  // outside the bounds: closed forever, one read next time
                     continue;
+                }
                 if (slot->node < 0)
                 {
                     // First sight: its node test, once; a valid node waits unreached (g = inf)
                     // until an edge to it passes.
                     const bool valid = pointValid_(q);
                     slot->node = (std::int32_t)nodes.size();
-                    nodes.push_back({c, valid ? kUnreached : -1.0, -1, !valid});
+                    nodes.push_back({c, valid ? kUnreached : -1.0, -1});
                     if (!valid)
                     {
                         slot->gate = kSettled;
@@ -238,7 +241,7 @@ namespace ompl_scope
                 }
                 if (params_.check_edges ? !segmentValid_(p, q) : !pointValid_(0.5 * (p + q)))
                     continue;
-                nodes[(std::size_t)slot->node] = {c, g, top.node, false};
+                nodes[(std::size_t)slot->node] = {c, g, top.node};
                 slot->gate = g;
                 open.push({g + w * (goal - q).norm(), g, key(c), slot->node});
             }

@@ -206,6 +206,26 @@ TEST(PathSearch, BoundsKeepNodesInside)
     EXPECT_TRUE(wide.search({2, 2, 1.5}, {18, 2, 1.5}));
 }
 
+// Bounds too large for the dense index (over 2 M lattice points) take the hashed one, which must
+// keep the lattice inside them just the same: the world's tests pass in the gap, so only the
+// bounds stop the way round, and the extra bounds lie where the world's tests fail, so both
+// indices expand the same nodes.
+TEST(PathSearch, HashedIndexKeepsNodesInsideLargeBounds)
+{
+    const BoxWorld w = wallWorld();
+    PathSearchParams p;
+    p.time_budget = 1e9;
+    p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap at y in [8.5, 10] is outside
+    PathSearch dense(w.pointFn(), w.segmentFn(), p);
+    EXPECT_FALSE(dense.search({2, 2, 1.5}, {18, 2, 1.5}));
+    const std::size_t expanded = dense.stats().expansions;
+    p.bounds = Box3{{0, -1000, 0}, {20, 8.0, 3}};  // about 100 x 5040 x 15 points: hashed
+    PathSearch hashed(w.pointFn(), w.segmentFn(), p);
+    EXPECT_FALSE(hashed.search({2, 2, 1.5}, {18, 2, 1.5}));
+    EXPECT_EQ(expanded, hashed.stats().expansions);
+    EXPECT_GT(expanded, 1000u);  // the whole bounded side of the wall was searched
+}
+
 TEST(Shortcut, NeverInvalidAndDeterministic)
 {
     BoxWorld w = wallWorld();
