@@ -37,6 +37,8 @@ namespace ompl_scope
             {"assign_range", "frontier samples are assigned to nodes within this distance (m)"},
             {"switch_margin", "cost cut of a candidate near the current goal (goal stability)"},
             {"min_goal_distance", "viewpoints closer than this to the vehicle are skipped (m)"},
+            {"approach_goal",
+             "the goal the vehicle still closes in on stays usable inside min_goal_distance, so that it is reached (0: skipped as any near viewpoint)"},
             {"secondary_yaw",
              "secondary targets turn the viewpoint's yaw towards the activated nodes one hop on (0: the viewpoint's own yaw)"},
             {"viewpoint_tolerance",

@@ -307,3 +307,43 @@ TEST(ScopeProximal, CommitmentCarriesOverToTheReMadeClusterAndEndsWithIt)
         EXPECT_LT(std::abs(r1.goal.x() - otherX), 3.0);
     }
 }
+
+TEST(ScopeProximal, TheGoalClosedInOnStaysUsableInsideMinGoalDistance)
+{
+    // A replan just before arrival (the commitment is over: less than replan_before_end left)
+    // with the vehicle 0.4 m short of its goal, inside min_goal_distance. With approach_goal the
+    // goal stands, so the vehicle reaches it and senses from it; without it the near goal is
+    // skipped for another viewpoint (here one of the same ring, 0.5 m on). A vehicle past its
+    // goal (flying away) does not keep it.
+    auto replan = [](bool approach, double towards)
+    {
+        World w(kCorridor, true);
+        w.pillar(6.0, 1.5, 0.8);
+        w.pillar(15.0, 1.5, 0.8);
+        w.commit();
+        ScopePlanner p(w.si);
+        p.setApproachGoal(approach);
+        const PlanResult r0 = p.plan(w.context(at(10.5, 0.0)));
+        EXPECT_EQ(r0.status, PlanResult::Status::Goal);
+        const Eigen::Vector3d start = at(10.5, 0.0).position;
+        const Eigen::Vector3d dir = (r0.goal - start).normalized();
+        VehicleState s;
+        s.position = r0.goal - 0.4 * dir;
+        s.velocity = towards * dir;
+        PlanningContext ctx = w.context(s);
+        ctx.remaining_s = 0.1;
+        const PlanResult r1 = p.plan(ctx);
+        return std::make_pair(r0, r1);
+    };
+    {
+        const auto [r0, r1] = replan(true, 1.0);
+        EXPECT_TRUE(r1.status == PlanResult::Status::Keep ||
+                    (r1.status == PlanResult::Status::Goal && (r1.goal - r0.goal).norm() < 0.3));
+    }
+    for (const auto &[approach, towards] : {std::make_pair(false, 1.0), std::make_pair(true, -1.0)})
+    {
+        const auto [r0, r1] = replan(approach, towards);
+        ASSERT_EQ(r1.status, PlanResult::Status::Goal) << "approach " << approach << ", towards " << towards;
+        EXPECT_GT((r1.goal - r0.goal).norm(), 0.3);
+    }
+}

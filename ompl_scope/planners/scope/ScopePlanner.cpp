@@ -40,6 +40,8 @@ namespace ompl_scope
                              "0.0:0.05:0.9");
         declareParam<double>("min_goal_distance", this, &ScopePlanner::setMinGoalDistance,
                              &ScopePlanner::getMinGoalDistance, "0.0:0.05:3.0");
+        declareParam<bool>("approach_goal", this, &ScopePlanner::setApproachGoal, &ScopePlanner::getApproachGoal,
+                           "0,1");
         declareParam<bool>("trim_route", this, &ScopePlanner::setTrimRoute, &ScopePlanner::getTrimRoute, "0,1");
         declareParam<bool>("secondary_yaw", this, &ScopePlanner::setSecondaryYaw, &ScopePlanner::getSecondaryYaw,
                            "0,1");

@@ -165,6 +165,12 @@ namespace ompl_scope
         void setMinGoalDistance(double v) { minGoalDist_ = v; }
         /** \brief See setMinGoalDistance(). */
         double getMinGoalDistance() const { return minGoalDist_; }
+        /** \brief The goal the vehicle is closing in on stays a usable viewpoint inside
+            min_goal_distance, so a replan before arrival does not leave it unvisited (false: it is
+            skipped like any near viewpoint). */
+        void setApproachGoal(bool v) { approachGoal_ = v; }
+        /** \brief See setApproachGoal(). */
+        bool getApproachGoal() const { return approachGoal_; }
         /** \brief Cost and fly the route the vehicle will take: skip leading skeleton nodes it sees
             past and the candidate node when the viewpoint is seen from the node before it (false:
             the whole node chain). */
@@ -259,6 +265,7 @@ namespace ompl_scope
         double assignRange_{5.0};
         double switchMargin_{0.25};
         double minGoalDist_{0.75};
+        bool approachGoal_{true};
         bool usePir_{true}, useRsp_{true}, usePp_{true};
         bool trimRoute_{true};   // 10 seeds: octa_maze -11 s, darpa_tunnel -9 s with lookahead 0.5 (ScopePlanner.md)
         double lookahead_{1.0};  // with sequence_length 4: 20 seeds, faster on every scene (ScopePlanner.md)
