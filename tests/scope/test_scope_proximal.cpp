@@ -44,6 +44,14 @@ namespace
         w.commit();
     }
 
+    // Unknown pillars 4.5 m either side of x = 10.5.
+    void farPillars(World &w)
+    {
+        w.pillar(6.0, 1.5, 0.8);
+        w.pillar(15.0, 1.5, 0.8);
+        w.commit();
+    }
+
     PlanResult planOnce(World &w, const VehicleState &s, double lookahead = 0.5, int sequence = 0)
     {
         ScopePlanner p(w.si);
@@ -265,9 +273,7 @@ TEST(ScopeProximal, CommitmentCarriesOverToTheReMadeClusterAndEndsWithIt)
     auto run = [](double radius, bool clearAll)
     {
         World w(kCorridor, true);
-        w.pillar(6.0, 1.5, 0.8);
-        w.pillar(15.0, 1.5, 0.8);
-        w.commit();
+        farPillars(w);
         ScopePlanner p(w.si);
         p.setCommitRadius(radius);
         VehicleState s = at(10.5, 0.0);
@@ -318,15 +324,12 @@ TEST(ScopeProximal, TheGoalClosedInOnStaysUsableInsideMinGoalDistance)
     auto replan = [](bool approach, double towards)
     {
         World w(kCorridor, true);
-        w.pillar(6.0, 1.5, 0.8);
-        w.pillar(15.0, 1.5, 0.8);
-        w.commit();
+        farPillars(w);
         ScopePlanner p(w.si);
         p.setApproachGoal(approach);
         const PlanResult r0 = p.plan(w.context(at(10.5, 0.0)));
         EXPECT_EQ(r0.status, PlanResult::Status::Goal);
-        const Eigen::Vector3d start = at(10.5, 0.0).position;
-        const Eigen::Vector3d dir = (r0.goal - start).normalized();
+        const Eigen::Vector3d dir = (r0.goal - at(10.5, 0.0).position).normalized();
         VehicleState s;
         s.position = r0.goal - 0.4 * dir;
         s.velocity = towards * dir;
