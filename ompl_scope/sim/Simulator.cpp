@@ -87,10 +87,15 @@ namespace ompl_scope
         return episodes;
     }
 
+    std::size_t Simulator::loiterWindow() const
+    {
+        return (std::size_t)std::max(2, options_.loiter_goals);
+    }
+
     std::optional<Eigen::Vector3d> Simulator::loitering(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
                                                         const Eigen::Vector3d &vehicle) const
     {
-        if (goals.size() < (std::size_t)std::max(2, options_.loiter_goals))
+        if (goals.size() < loiterWindow())
             return std::nullopt;
         const auto spot = goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
         if (!spot || (vehicle - *spot).norm() > 2 * options_.loiter_radius)
@@ -101,7 +106,7 @@ namespace ompl_scope
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> Simulator::alternating(
         const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const
     {
-        if (goals.size() < (std::size_t)std::max(2, options_.loiter_goals))
+        if (goals.size() < loiterWindow())
             return std::nullopt;
         return goalsAlternate(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
     }
@@ -360,9 +365,8 @@ namespace ompl_scope
             return true;
         // Both tests read the same window: the last loiter_goals goals.
         st.recentGoals.emplace_back(newGoal, map_->coverage());
-        const std::size_t window = (std::size_t)std::max(2, options_.loiter_goals);
-        if (st.recentGoals.size() > window)
-            st.recentGoals.erase(st.recentGoals.begin(), st.recentGoals.end() - window);
+        if (st.recentGoals.size() > loiterWindow())
+            st.recentGoals.erase(st.recentGoals.begin(), st.recentGoals.end() - loiterWindow());
         if (const auto spot = loitering(st.recentGoals, st.flight.peek(st.t).p))
         {
             // A livelock: goals keep circling the spot the vehicle is at, without progress.

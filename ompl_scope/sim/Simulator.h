@@ -117,6 +117,7 @@ namespace ompl_scope
         bool guardLoiter(RunState &st, const Eigen::Vector3d &newGoal);
         void fly(RunState &st);
         void initialObservation();
+        std::size_t loiterWindow() const;  // goals the loiter and alternation tests read
         std::optional<Eigen::Vector3d> loitering(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
                                                  const Eigen::Vector3d &vehicle) const;
         std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> alternating(

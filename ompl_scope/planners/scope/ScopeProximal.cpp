@@ -53,13 +53,11 @@ namespace ompl_scope
         const Eigen::Vector3d p = ctx.state.position;
         // The goal still ahead of the vehicle stays usable however near: sensing from it is what
         // retires a frontier it cannot clear, and one left unvisited is a flight back later.
-        auto approaching = [&](const Viewpoint &vp) {
-            return approachGoal_ && haveGoal_ && (vp.position - goal_).norm() < 0.3 &&
-                   ctx.state.velocity.dot(goal_ - p) > 0.0;
-        };
-        auto usable = [&](const Viewpoint &vp) {
+        const bool closingIn = approachGoal_ && haveGoal_ && ctx.state.velocity.dot(goal_ - p) > 0.0;
+        auto usable = [&](const Viewpoint &vp)
+        {
             return !ctx.blacklist.contains(vp.position) &&
-                   ((vp.position - p).norm() >= minGoalDist_ || approaching(vp));
+                   ((vp.position - p).norm() >= minGoalDist_ || (closingIn && (vp.position - goal_).norm() < 0.3));
         };
         for (const auto &cl : assign_->nodes()[node].clusters)
         {
