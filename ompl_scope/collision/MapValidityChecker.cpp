@@ -1,6 +1,7 @@
 #include "ompl_scope/collision/MapValidityChecker.h"
 
 #include "ompl_scope/collision/StateSpace.h"
+#include "ompl_scope/mapping/Esdf.h"
 
 #include <fcl/geometry/octree/octree.h>
 #include <fcl/geometry/shape/sphere.h>
@@ -71,6 +72,32 @@ namespace ompl_scope
 
     bool MapValidityChecker::segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const
     {
+        return segmentFree(a, b, nullptr);
+    }
+
+    bool MapValidityChecker::segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b,
+                                               const Esdf &field) const
+    {
+        return segmentFree(a, b, &field);
+    }
+
+    double MapValidityChecker::freeRadius(const Eigen::Vector3d &p, const Esdf &field) const
+    {
+        // The nearest non-free centre is at least d from the centre of p's cell; a cell's box
+        // reaches half its diagonal beyond its centre. Half a cell more absorbs the field's
+        // rounding. Cells outside the grid are occupied and not in the field: the ball stays inside.
+        const GridGeometry &g = map_.geometry();
+        const Cell c = g.cellOf(p);
+        const double d = field.distance(c);
+        if (d <= 0.0)
+            return 0.0;
+        const double rho = d - (p - g.center(c)).norm() - (0.5 * std::sqrt(3.0) + 0.5) * g.res;
+        const Eigen::Vector3d hi = g.origin + g.res * g.dims.cast<double>();
+        return std::min({rho, (p - g.origin).minCoeff(), (hi - p).minCoeff()});
+    }
+
+    bool MapValidityChecker::segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Esdf *field) const
+    {
         const GridGeometry &g = map_.geometry();
         const Cell ca = g.cellOf(a), cb = g.cellOf(b);
         // Exact centres along the way only on lattice directions (each axis moves 0 or n cells).
@@ -96,19 +123,48 @@ namespace ompl_scope
         // ends keep radius r (a state valid at r can be left), with samples 1 mm inside each end.
         const double len = (b - a).norm();
         const int n = std::max(1, (int)std::ceil(len / (0.5 * g.res)));
-        if (!map_.sphereFree(a, radius_) || !map_.sphereFree(b, radius_))
-            return false;
-        if (len < 1e-9)
-            return true;
+        if (field == nullptr || len < 1e-9)
+        {
+            if (!map_.sphereFree(a, radius_) || !map_.sphereFree(b, radius_))
+                return false;
+            if (len < 1e-9)
+                return true;
+        }
         const double eps = std::min(1e-3, 0.25 * len), s = len / n;
         const double rIn = std::sqrt(radius_ * radius_ + 0.25 * s * s);
         const Eigen::Vector3d u = (b - a) / len;
-        if (!map_.sphereFree(a + eps * u, rIn) || !map_.sphereFree(b - eps * u, rIn))
+        if (field == nullptr)
+        {
+            if (!map_.sphereFree(a + eps * u, rIn) || !map_.sphereFree(b - eps * u, rIn))
+                return false;
+            for (int i = 1; i < n; ++i)
+                if (!map_.sphereFree(a + (b - a) * ((double)i / n), rIn))
+                    return false;
+            return true;
+        }
+        // The same spheres (centre p, radius R) in order along the segment (arc length t). A sphere
+        // inside the last certified ball (centre at tBall, radius rho) is free; otherwise the field
+        // is asked for a new ball, and only a sphere it cannot certify is scanned.
+        double tBall = 0.0, rho = -1.0;
+        auto sphereFree = [&](const Eigen::Vector3d &p, double t, double R)
+        {
+            if (t - tBall + R <= rho)
+                return true;
+            const double r = freeRadius(p, *field);
+            if (r >= R)
+            {
+                tBall = t;
+                rho = r;
+                return true;
+            }
+            return map_.sphereFree(p, R);
+        };
+        if (!sphereFree(a, 0.0, radius_) || !sphereFree(a + eps * u, eps, rIn))
             return false;
         for (int i = 1; i < n; ++i)
-            if (!map_.sphereFree(a + (b - a) * ((double)i / n), rIn))
+            if (!sphereFree(a + (b - a) * ((double)i / n), len * ((double)i / n), rIn))
                 return false;
-        return true;
+        return sphereFree(b - eps * u, len - eps, rIn) && sphereFree(b, len, radius_);
     }
 
     std::optional<Eigen::Vector3d> MapValidityChecker::searchStart(const Eigen::Vector3d &p, double escape) const

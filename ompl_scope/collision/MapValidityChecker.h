@@ -13,6 +13,8 @@
 
 namespace ompl_scope
 {
+    class Esdf;
+
     /** \brief A state is valid when the vehicle sphere (radius a parameter, default 0.2 m) touches
         no occupied voxel (an FCL collide of a sphere with the OctoMap mirror) and no unknown voxel
         (FCL treats unknown as free, so the dense map is asked for every cell the sphere
@@ -37,6 +39,12 @@ namespace ompl_scope
             cells each diagonal step's capsule adds (ExplorationMap::stepSafe); otherwise samples
             every half voxel with the radius inflated to cover the capsule between them. */
         bool segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b) const;
+        /** \brief segmentFreeInGrid(a, b), the same answer, with fewer cells read: a sample whose
+            sphere lies inside a ball that field shows free (its distance at the sample's cell, less
+            the sample's offset from the centre, half a cell diagonal and a margin of half a cell)
+            is not scanned, nor are the samples after it inside the same ball. field must hold the
+            map's current state, as the planner's ESDF does during plan(). */
+        bool segmentFreeInGrid(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Esdf &field) const;
         /** \brief Centre of the cell holding p. */
         Eigen::Vector3d snapToCell(const Eigen::Vector3d &p) const
         {
@@ -79,6 +87,11 @@ namespace ompl_scope
     private:
         struct FclState;
         bool fclCollides(const Eigen::Vector3d &p) const;
+        // segmentFreeInGrid's tests, with field (may be null) certifying samples free.
+        bool segmentFree(const Eigen::Vector3d &a, const Eigen::Vector3d &b, const Esdf *field) const;
+        // Radius of a ball around p that no non-free cell's box (nor the outside of the grid) enters,
+        // by field; 0 or less when it shows none.
+        double freeRadius(const Eigen::Vector3d &p, const Esdf &field) const;
 
         const ExplorationMap &map_;
         OctomapMirror &mirror_;

@@ -183,4 +183,31 @@ namespace ompl_scope
             return 0.0;
         return std::min<double>(d * map_.geometry().res, maxDist_);
     }
+
+    void Esdf::distances(const Cell &c, int step, int count, double *out, std::ptrdiff_t stride) const
+    {
+        // The cells inside the stored box along the column are k in [k0, k1).
+        int k0 = count, k1 = count;
+        if (c.x() >= grid_.min.x() && c.x() <= grid_.max.x() && c.y() >= grid_.min.y() && c.y() <= grid_.max.y())
+        {
+            k0 = c.z() >= grid_.min.z() ? 0 : (grid_.min.z() - c.z() + step - 1) / step;
+            k1 = c.z() > grid_.max.z() ? 0 : std::min(count, (grid_.max.z() - c.z()) / step + 1);
+            k0 = std::min(k0, k1);
+        }
+        for (int k = 0; k < k0; ++k)
+            out[k * stride] = 0.0;
+        // The cells' distances in chunks of floats, then metres as distance() makes them.
+        const Cell l = c - grid_.min;
+        const double res = map_.geometry().res;
+        float buf[64];
+        for (int k = k0; k < k1; k += 64)
+        {
+            const int m = std::min(64, k1 - k);
+            edt_->distancesOf(l.x(), l.y(), l.z() + k * step, step, m, buf, 1);
+            for (int i = 0; i < m; ++i)
+                out[(k + i) * stride] = buf[i] < 0 ? 0.0 : std::min<double>(buf[i] * res, maxDist_);
+        }
+        for (int k = k1; k < count; ++k)
+            out[k * stride] = 0.0;
+    }
 }  // namespace ompl_scope

@@ -3,6 +3,7 @@
 
 #include "ompl_scope/mapping/ExplorationMap.h"
 
+#include <cstddef>
 #include <memory>
 
 namespace ompl_scope
@@ -49,6 +50,9 @@ namespace ompl_scope
         void update(const MapUpdate &update);
         /** \brief Distance at cell c (0 outside the grid). */
         double distance(const Cell &c) const;
+        /** \brief distance(c + (0, 0, k step)) for k < count into out[k stride] (step > 0): one
+            column's cells at the cost of a few reads each. */
+        void distances(const Cell &c, int step, int count, double *out, std::ptrdiff_t stride) const;
         /** \brief Distance at the cell holding p. */
         double distanceAt(const Eigen::Vector3d &p) const { return distance(map_.geometry().cellOf(p)); }
         /** \brief Saturation distance (m). */

@@ -4,6 +4,7 @@
 #include "ompl_scope/mapping/Esdf.h"
 #include "ompl_scope/world/Grid.h"
 
+#include <cstddef>
 #include <functional>
 #include <utility>
 
@@ -20,6 +21,13 @@ namespace ompl_scope
         virtual const GridGeometry &geometry() const = 0;
         /** \brief Distance (m) from cell c's centre to the nearest obstacle (0 outside the grid). */
         virtual double distance(const Cell &c) const = 0;
+        /** \brief distance(c + (0, 0, k step)) for k < count into out[k stride] (step > 0); sources
+            that can read a column faster than cell by cell override it. */
+        virtual void distances(const Cell &c, int step, int count, double *out, std::ptrdiff_t stride) const
+        {
+            for (int k = 0; k < count; ++k)
+                out[k * stride] = distance(Cell(c.x(), c.y(), c.z() + k * step));
+        }
     };
 
     /** \brief Adapter for mapping/Esdf. */
@@ -32,6 +40,11 @@ namespace ompl_scope
         const GridGeometry &geometry() const override { return geom_; }
         /** \brief ESDF value at c. */
         double distance(const Cell &c) const override { return esdf_.distance(c); }
+        /** \brief ESDF values along a column (Esdf::distances). */
+        void distances(const Cell &c, int step, int count, double *out, std::ptrdiff_t stride) const override
+        {
+            esdf_.distances(c, step, count, out, stride);
+        }
 
     private:
         const Esdf &esdf_;

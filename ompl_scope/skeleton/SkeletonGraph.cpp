@@ -31,6 +31,17 @@ namespace ompl_scope
         spacingDims_ =
             Eigen::Vector3i((int)std::ceil(ext.x()) + 1, (int)std::ceil(ext.y()) + 1, (int)std::ceil(ext.z()) + 1);
         spacingHead_.assign((std::size_t)spacingDims_.prod(), -1);
+        // Coarse layers whose block centre lies within [z_min, z_max]: an interval, as the centre
+        // rises with the layer.
+        for (int z = 0; z < coarseDims_.z(); ++z)
+        {
+            const double cz = coarseCenter(Cell(0, 0, z)).z();
+            if (cz >= config_.z_min && cz <= config_.z_max)
+            {
+                layerLo_ = std::min(layerLo_, z);
+                layerHi_ = std::max(layerHi_, z);
+            }
+        }
     }
 
     long SkeletonGraph::spacingBucket(const Eigen::Vector3d &p) const
@@ -122,17 +133,19 @@ namespace ompl_scope
         const double v = *c;
         if (v < config_.min_clearance)
             return false;
-        const double z = coarseCenter(cc).z();
-        if (z < config_.z_min || z > config_.z_max)
+        if (cc.z() < layerLo_ || cc.z() > layerHi_)
             return false;
         // Paper: a local maximum over the 26 neighbours (non-strict, so plateaus of a saturated
-        // field also yield nodes; d_thr thins them).
-        bool max26 = true;
+        // field also yield nodes; d_thr thins them). The six face neighbours first: in a smooth
+        // field they are the likeliest to be higher, and most cells are not maxima.
+        bool max26 = !(c[-1] > v || c[1] > v || c[-sx] > v || c[sx] > v || c[-sxy] > v || c[sxy] > v);
         for (int dz = -1; dz <= 1 && max26; ++dz)
             for (int dy = -1; dy <= 1 && max26; ++dy)
             {
+                if (dz == 0 && dy == 0)
+                    continue;  // the row of c: its two neighbours are face neighbours
                 const double *row = c + sxy * dz + sx * dy;
-                if (row[-1] > v || row[1] > v || ((dy || dz) && row[0] > v))
+                if (row[-1] > v || row[1] > v || ((dy == 0 || dz == 0) ? false : row[0] > v))
                     max26 = false;
             }
         if (max26)
@@ -320,14 +333,26 @@ namespace ompl_scope
         // Values of V with a border of zeros (what isCandidate reads outside V).
         const Eigen::Vector3i ext = V.max - V.min + Cell::Constant(3);
         std::vector<double> vals((std::size_t)ext.x() * ext.y() * ext.z(), 0.0);
-        for (int z = V.min.z(); z <= V.max.z(); ++z)
+        // Read a column at a time: coarseValue(c) is the field at the block's centre cell, clamped
+        // to the grid, and the centres of a coarse column are n cells apart in one fine column.
+        {
+            const Cell dims = source_.geometry().dims;
+            const std::ptrdiff_t sz = (std::ptrdiff_t)ext.x() * ext.y();
+            // Coarse layers whose centre cell is inside the grid; above them the clamped top cell.
+            const int zIn = std::min(V.max.z(), (int)floorDiv(dims.z() - 1 - n / 2, n));
             for (int y = V.min.y(); y <= V.max.y(); ++y)
-            {
-                std::size_t k =
-                    1 + (std::size_t)ext.x() * ((y - V.min.y() + 1) + (std::size_t)ext.y() * (z - V.min.z() + 1));
                 for (int x = V.min.x(); x <= V.max.x(); ++x)
-                    vals[k++] = coarseValue(Cell(x, y, z));
-            }
+                {
+                    double *out = vals.data() + (std::size_t)(x - V.min.x() + 1) +
+                                  (std::size_t)ext.x() * (std::size_t)(y - V.min.y() + 1) + (std::size_t)sz;
+                    const Cell f = (Cell(x, y, V.min.z()) * n + Cell::Constant(n / 2)).cwiseMin(dims - Cell::Ones());
+                    const int count = std::max(0, zIn - V.min.z() + 1);
+                    if (count > 0)
+                        source_.distances(f, n, count, out, sz);
+                    for (int z = V.min.z() + count; z <= V.max.z(); ++z)
+                        out[(z - V.min.z()) * sz] = coarseValue(Cell(x, y, z));
+                }
+        }
 
         std::set<int> dirty;
         // Nodes in the box that are still candidates stay (a stable graph keeps goals stable);

@@ -173,6 +173,7 @@ namespace ompl_scope
         EdgeTest free_;
         SkeletonConfig config_;
         Eigen::Vector3i coarseDims_;
+        int layerLo_{1 << 30}, layerHi_{-(1 << 30)};  // coarse layers that may hold nodes
         double bucket_;
         std::vector<SkeletonNode> nodes_;
         std::unordered_map<long, std::vector<int>> buckets_;

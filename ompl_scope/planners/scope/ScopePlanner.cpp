@@ -135,10 +135,14 @@ namespace ompl_scope
         c.z_min = ctx.problem.task_box.min.z();
         c.z_max = ctx.problem.task_box.max.z();
         c.min_clearance = std::max(c.min_clearance, ctx.problem.vehicle.radius + ctx.map.geometry().res);
+        // Edge tests run inside plan(), where the ESDF holds the map's state: it certifies most
+        // of a segment free without reading its cells.
         const MapValidityChecker *checker = &ctx.checker;
+        const Esdf *field = ctx.esdf;
         graph_ = std::make_unique<SkeletonGraph>(
             *source_,
-            [checker](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return checker->segmentFreeInGrid(a, b); },
+            [checker, field](const Eigen::Vector3d &a, const Eigen::Vector3d &b)
+            { return checker->segmentFreeInGrid(a, b, *field); },
             c);
         assign_ = std::make_unique<FrontierAssignment>(ctx.map, assignRange_);
         probeCache_.clear();
@@ -308,7 +312,7 @@ namespace ompl_scope
             {
                 if ((int)sources.size() >= kStart_)
                     break;
-                if (ctx.checker.segmentFreeInGrid(p, graph_->nodes()[id].position))
+                if (ctx.checker.segmentFreeInGrid(p, graph_->nodes()[id].position, *ctx.esdf))
                 {
                     sources.emplace_back(id, (graph_->nodes()[id].position - p).norm());
                     startIds.push_back(id);

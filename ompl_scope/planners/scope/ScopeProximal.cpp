@@ -220,12 +220,14 @@ namespace ompl_scope
             // Candidates share their first nodes: each is tested once per iteration.
             auto it = seenFromStart_.find(ids[i]);
             if (it == seenFromStart_.end())
-                it = seenFromStart_.emplace(ids[i], ctx.checker.segmentFreeInGrid(routeStart_, pos(i))).first;
+                it =
+                    seenFromStart_.emplace(ids[i], ctx.checker.segmentFreeInGrid(routeStart_, pos(i), *ctx.esdf)).first;
             return it->second;
         };
         const auto span = scopeRouteSpan(
-            ids.size(), seen, [&](std::size_t i) { return ctx.checker.segmentFreeInGrid(pos(i), c.vp->position); },
-            [&] { return ctx.checker.segmentFreeInGrid(routeStart_, c.vp->position); }, trimRoute_);
+            ids.size(), seen,
+            [&](std::size_t i) { return ctx.checker.segmentFreeInGrid(pos(i), c.vp->position, *ctx.esdf); },
+            [&] { return ctx.checker.segmentFreeInGrid(routeStart_, c.vp->position, *ctx.esdf); }, trimRoute_);
         std::vector<Eigen::Vector3d> out;
         for (std::size_t i = span.first; i < span.second; ++i)
             out.push_back(pos(i));
