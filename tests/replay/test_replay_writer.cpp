@@ -268,7 +268,14 @@ TEST(ReplayRecorder, EncodedRunDecodesToTheFinalMap)
     const auto *scope = dynamic_cast<const ScopePlanner *>(run.setup->explorationPlanner());
     ASSERT_NE(scope, nullptr);
     EXPECT_EQ(nodes, scope->graph()->numNodes());
-    EXPECT_EQ(activated, scope->regions().regionOf.size());
+    // The tagged nodes are the live nodes of the last analysis's regions (an iteration that keeps
+    // its goal skips the analysis, and nodes can go in the meantime).
+    std::size_t regioned = 0;
+    for (const auto &kv : scope->regions().regionOf)
+        regioned += kv.first < (int)scope->graph()->nodes().size() && scope->graph()->nodes()[kv.first].alive &&
+                    g.inside(g.cellOf(scope->graph()->nodes()[kv.first].position));
+    EXPECT_EQ(activated, regioned);
+    EXPECT_GT(regioned, 0u);
     ASSERT_EQ(regions, scope->regions().regions.size());
     for (std::size_t i = 0; i < regions; ++i)
         EXPECT_NEAR(scores[i], scope->regions().regions[i].s_iso, 1e-4) << "region " << i;

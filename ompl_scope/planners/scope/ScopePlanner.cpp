@@ -77,6 +77,7 @@ namespace ompl_scope
         regions_ = RegionResult();
         probeCache_.clear();
         pairCache_.clear();
+        regionChanges_ = CellBox();
         dskelCache_.clear();
         rspTarget_ = -1;
         rspRuns_ = 0;
@@ -152,7 +153,8 @@ namespace ompl_scope
     void ScopePlanner::updateRegions(const PlanningContext &ctx, const std::vector<int> &activated)
     {
         const GridGeometry &g = ctx.map.geometry();
-        Box3 changed{g.center(ctx.changes.box.min), g.center(ctx.changes.box.max)};
+        // Every change since the last analysis (the commitment's keep answers skip it).
+        Box3 changed{g.center(regionChanges_.min), g.center(regionChanges_.max)};
         const double reach = reg_.probe.d_init + reg_.probe.D_max + g.res;
         std::vector<RegionInput> in;
         in.reserve(activated.size());
@@ -166,7 +168,7 @@ namespace ompl_scope
                 ++it;
             const Eigen::Vector3d lo = r.centroid - Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
             const Eigen::Vector3d hi = r.centroid + Eigen::Vector3d(reach, reach, reg_.probe.layer_reach + g.res);
-            const bool touched = !ctx.changes.box.empty() && (hi.array() >= changed.min.array()).all() &&
+            const bool touched = !regionChanges_.empty() && (hi.array() >= changed.min.array()).all() &&
                                  (lo.array() <= changed.max.array()).all();
             // Probes only change when the map in their reach or their origin changed.
             if (it != probeCache_.end() && it->node == id && !touched && (it->centroid - r.centroid).norm() < 1e-6)
@@ -202,6 +204,7 @@ namespace ompl_scope
             return at != near.end() && at->first == b ? at->second : SkeletonGraph::kInf;
         };
         regions_ = analyzeRegions(in, dskel, reg_, &pairCache_);
+        regionChanges_ = CellBox();
         // The probes move into the cache, in the ascending order of activated.
         probeCache_.clear();
         for (RegionInput &r : in)
@@ -273,10 +276,7 @@ namespace ompl_scope
                     activated.push_back(id);
             }
         }
-        {
-            ScopedStage st(ctx.timer, "regions");
-            updateRegions(ctx, activated);
-        }
+        regionChanges_.extend(ctx.changes.box);
         // Commitment: fly on while the target cluster lives. A frontier that cannot be cleared keeps its cells, so the
         // vehicle arrives and the frontier stage can retire it; switching targets before arrival
         // would circle such frontier forever.
@@ -290,6 +290,11 @@ namespace ompl_scope
                 goalCluster_ = cur->id;  // the goal's own cells stay the reference
                 return PlanResult::keep(goalCluster_);
             }
+        }
+        {
+            // Only a new choice reads the regions, so a keep answer leaves them to the next one.
+            ScopedStage st(ctx.timer, "regions");
+            updateRegions(ctx, activated);
         }
         if (activated.empty())
             return fallback(ctx);

@@ -87,7 +87,8 @@ namespace ompl_scope
 
         /** \brief The graph of the current run (nullptr before the first iteration). */
         const SkeletonGraph *graph() const { return graph_.get(); }
-        /** \brief Regions of the last iteration. */
+        /** \brief Regions of the last iteration that made a choice (an iteration that keeps the
+            committed goal skips the analysis; the next one takes in the changes since). */
         const RegionResult &regions() const { return regions_; }
         /** \brief Times the region-sequence planner ran in this run. */
         int rspRuns() const { return rspRuns_; }
@@ -293,6 +294,7 @@ namespace ompl_scope
         };
         std::vector<CachedProbes> probeCache_;
         IntersectionCache pairCache_;
+        CellBox regionChanges_;        // map changes since the last region analysis
         SearchScratch searchScratch_;  // marks of the region analysis's bounded searches
         // Bounded searches by source node: its position and the nodes within D_prox with d_skel.
         std::map<int, std::pair<Eigen::Vector3d, std::vector<std::pair<int, double>>>> dskelCache_;
