@@ -332,7 +332,22 @@ namespace ompl_scope
         const CellBox V = clip(M.inflated(Cell::Ones()));
         // Values of V with a border of zeros (what isCandidate reads outside V).
         const Eigen::Vector3i ext = V.max - V.min + Cell::Constant(3);
-        std::vector<double> vals((std::size_t)ext.x() * ext.y() * ext.z(), 0.0);
+        // Kept between updates (no fresh pages each time); the border is zeroed, the rest filled.
+        std::vector<double> &vals = vals_;
+        vals.resize((std::size_t)ext.x() * ext.y() * ext.z());
+        {
+            const std::size_t sx = (std::size_t)ext.x(), sxy = sx * (std::size_t)ext.y();
+            std::fill(vals.begin(), vals.begin() + sxy, 0.0);
+            std::fill(vals.end() - sxy, vals.end(), 0.0);
+            for (std::size_t z = 1; z + 1 < (std::size_t)ext.z(); ++z)
+            {
+                double *slab = vals.data() + z * sxy;
+                std::fill(slab, slab + sx, 0.0);
+                std::fill(slab + sxy - sx, slab + sxy, 0.0);
+                for (std::size_t y = 1; y + 1 < (std::size_t)ext.y(); ++y)
+                    slab[y * sx] = slab[y * sx + sx - 1] = 0.0;
+            }
+        }
         // Read a column at a time: coarseValue(c) is the field at the block's centre cell, clamped
         // to the grid, and the centres of a coarse column are n cells apart in one fine column.
         {

@@ -174,6 +174,7 @@ namespace ompl_scope
         SkeletonConfig config_;
         Eigen::Vector3i coarseDims_;
         int layerLo_{1 << 30}, layerHi_{-(1 << 30)};  // coarse layers that may hold nodes
+        std::vector<double> vals_;                    // update()'s coarse values, with a zero border
         double bucket_;
         std::vector<SkeletonNode> nodes_;
         std::unordered_map<long, std::vector<int>> buckets_;
