@@ -87,6 +87,18 @@ namespace ompl_scope
                     dirtyIds.push_back(n);
                 }
         };
+        // Entries whose nodes may have gone: after exactly one graph update, those with a sample on
+        // a node it removed (ids are reused, so a reused id counts as removed); with no update,
+        // none; otherwise (a new graph, a clear, several updates) every entry is scanned.
+        const bool sameGraph = seen_ == &graph && graph.clears() == seenClears_;
+        const bool unchanged = sameGraph && graph.revision() == seenRevision_;
+        const bool oneUpdate = sameGraph && graph.revision() == seenRevision_ + 1;
+        std::unordered_set<int> suspects;
+        if (oneUpdate)
+            for (int n : graph.removed())
+                if (n < (int)nodes_.size())
+                    for (const auto &cc : nodes_[n].clusters)
+                        suspects.insert(cc.first);
         std::unordered_set<int> live;
         int recomputed = 0;
         for (const FrontierCluster &c : frontier.clusters())
@@ -99,13 +111,16 @@ namespace ompl_scope
             if (!redo)
             {
                 const Entry &e = it->second;
-                for (std::size_t s = 0; s < e.node.size(); ++s)
-                    if (e.node[s] < 0 || e.node[s] >= (int)gn.size() || !gn[e.node[s]].alive ||
-                        gn[e.node[s]].stamp != e.stamp[s])
-                    {
-                        redo = true;
-                        break;
-                    }
+                if (unchanged || oneUpdate)
+                    redo = orphans_.count(c.id) > 0 || suspects.count(c.id) > 0;
+                else
+                    for (std::size_t s = 0; s < e.node.size(); ++s)
+                        if (e.node[s] < 0 || e.node[s] >= (int)gn.size() || !gn[e.node[s]].alive ||
+                            gn[e.node[s]].stamp != e.stamp[s])
+                        {
+                            redo = true;
+                            break;
+                        }
                 for (std::size_t k = 0; !redo && k < graph.added().size(); ++k)
                     if ((gn[graph.added()[k]].position - c.mean).norm() < range_ + 2.0)
                         redo = true;
@@ -116,6 +131,10 @@ namespace ompl_scope
                 markEntry(e);
                 assign(graph, c, e);
                 markEntry(e);
+                if (std::find(e.node.begin(), e.node.end(), -1) != e.node.end())
+                    orphans_.insert(c.id);
+                else
+                    orphans_.erase(c.id);
                 remade.push_back(c.id);
                 ++recomputed;
             }
@@ -126,8 +145,12 @@ namespace ompl_scope
             else
             {
                 markEntry(it->second);
+                orphans_.erase(it->first);
                 it = byCluster_.erase(it);
             }
+        seen_ = &graph;
+        seenRevision_ = graph.revision();
+        seenClears_ = graph.clears();
 
         // A dirty node's aggregate is summed again over its clusters in ascending id, each one's
         // samples in order: the order a sum over every cluster would add them in, so the centroids
@@ -147,6 +170,19 @@ namespace ompl_scope
         for (int cid : cids)
             addSamples(cid, *frontier.find(cid), &dirty, nodes_);
         return recomputed;
+    }
+
+    bool FrontierAssignment::consistent(const SkeletonGraph &graph) const
+    {
+        const auto &gn = graph.nodes();
+        for (const auto &kv : byCluster_)
+            for (std::size_t s = 0; s < kv.second.node.size(); ++s)
+            {
+                const int n = kv.second.node[s];
+                if (n >= 0 && (n >= (int)gn.size() || !gn[n].alive || gn[n].stamp != kv.second.stamp[s]))
+                    return false;
+            }
+        return true;
     }
 
     void FrontierAssignment::addSamples(int cid, const FrontierCluster &c, const std::vector<char> *only,

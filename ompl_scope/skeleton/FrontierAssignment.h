@@ -5,6 +5,7 @@
 #include "ompl_scope/skeleton/SkeletonGraph.h"
 
 #include <unordered_map>
+#include <unordered_set>
 #include <vector>
 
 namespace ompl_scope
@@ -38,6 +39,8 @@ namespace ompl_scope
         {
             byCluster_.clear();
             nodes_.clear();
+            orphans_.clear();
+            seen_ = nullptr;
         }
         /** \brief Brings the assignment up to date after graph.update(). Returns clusters recomputed. */
         int update(const SkeletonGraph &graph, const FrontierManager &frontier);
@@ -47,6 +50,9 @@ namespace ompl_scope
             one's samples in order): what update() keeps, by recomputing only the nodes of the
             clusters it made, remade or dropped. */
         std::vector<NodeFrontier> recount(const FrontierManager &frontier) const;
+        /** \brief True when every kept cluster's samples sit on live nodes with the stamps they
+            were assigned with, or on none: what update() restores each time. */
+        bool consistent(const SkeletonGraph &graph) const;
         /** \brief True when node id owns frontier. */
         bool activated(int id) const { return id >= 0 && id < (int)nodes_.size() && nodes_[id].count > 0; }
         /** \brief Ids of the activated nodes, ascending. */
@@ -70,5 +76,11 @@ namespace ompl_scope
         double range_;
         std::unordered_map<int, Entry> byCluster_;
         std::vector<NodeFrontier> nodes_;
+        // Clusters with a sample no node took (remade every update).
+        std::unordered_set<int> orphans_;
+        // The graph and its revision at the last update: after one graph update, the entries with a
+        // removed node are those of the removed nodes' clusters, so the entries need no scan.
+        const SkeletonGraph *seen_{nullptr};
+        std::size_t seenRevision_{0}, seenClears_{0};
     };
 }  // namespace ompl_scope

@@ -72,6 +72,8 @@ namespace ompl_scope
 
     void SkeletonGraph::clear()
     {
+        ++revision_;
+        ++clears_;
         nodes_.clear();
         buckets_.clear();
         freeIds_.clear();
@@ -302,6 +304,7 @@ namespace ompl_scope
 
     void SkeletonGraph::update(const CellBox &box, const CellBox &edgeBox)
     {
+        ++revision_;
         removedIds_.clear();
         addedIds_.clear();
         touched_.clear();

@@ -116,6 +116,12 @@ namespace ompl_scope
         std::size_t numEdges() const;
         /** \brief Node ids removed / added by the last update. */
         const std::vector<int> &removed() const { return removedIds_; }
+        /** \brief Counts the calls of update() (each replaces removed() and added()) and of clear()
+            (which removes every node without listing them): a reader that saw revision r and finds
+            r + 1 with the same clears() has removed() as every node removed since. */
+        std::size_t revision() const { return revision_; }
+        /** \brief Counts the calls of clear(). */
+        std::size_t clears() const { return clears_; }
         /** \brief See removed(). */
         const std::vector<int> &added() const { return addedIds_; }
         /** \brief Where the last update() changed the graph: the positions of the nodes added
@@ -186,6 +192,7 @@ namespace ompl_scope
         std::vector<int> removedIds_, addedIds_, freeIds_;
         std::vector<Eigen::Vector3d> touched_;
         std::size_t nextStamp_{1};
+        std::size_t revision_{0}, clears_{0};
         std::size_t alive_{0};
     };
 }  // namespace ompl_scope

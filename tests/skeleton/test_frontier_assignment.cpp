@@ -28,6 +28,21 @@ namespace
         return fixtures::walledTruth(kBounds, [](int x, int y) { return (x == 30 && y < 40) || (x == 55 && y > 20); });
     }
 
+    // Truth, map, camera and frontier stage of the two rooms.
+    struct Pipeline
+    {
+        TruthGrid truth = twoRooms();
+        ExplorationMap map{truth.geometry(), kBounds};
+        DepthCamera cam{fixtures::smallCamera()};
+        FrontierManager frontier{map, cam, 0.2, config()};
+        static FrontierConfig config()
+        {
+            FrontierConfig fc;
+            fc.min_cluster_size = 20;
+            return fc;
+        }
+    };
+
     void expectSame(const std::vector<NodeFrontier> &a, const std::vector<NodeFrontier> &b, const std::string &what)
     {
         ASSERT_EQ(a.size(), b.size()) << what;
@@ -88,13 +103,12 @@ namespace
 
 TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
 {
-    const TruthGrid truth = twoRooms();
+    Pipeline pl;
+    const TruthGrid &truth = pl.truth;
     const GridGeometry &g = truth.geometry();
-    ExplorationMap map(g, kBounds);
-    DepthCamera cam(fixtures::smallCamera());
-    FrontierConfig fc;
-    fc.min_cluster_size = 20;
-    FrontierManager frontier(map, cam, 0.2, fc);
+    ExplorationMap &map = pl.map;
+    DepthCamera &cam = pl.cam;
+    FrontierManager &frontier = pl.frontier;
     Esdf esdf(map, 1.0);
     EsdfDistanceSource source(esdf, g);
     SkeletonConfig skc;
@@ -136,6 +150,8 @@ TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
         const std::string what = "after frame " + std::to_string(k);
         ASSERT_EQ(assign.nodes().size(), graph.nodes().size()) << what;
         expectSame(assign.nodes(), assign.recount(frontier), what);
+        // No kept cluster lost its node unnoticed (the clusters of removed nodes are remade).
+        ASSERT_TRUE(assign.consistent(graph)) << what;
         // Activated nodes are live.
         for (int id : assign.activatedIds())
             EXPECT_TRUE(graph.nodes()[id].alive) << what << ", node " << id;
@@ -158,4 +174,39 @@ TEST(FrontierAssignment, KeptAggregatesEqualARecountEveryFrame)
         assigned += rule[n].count;
     }
     EXPECT_GT(assigned, 50);
+}
+
+TEST(FrontierAssignment, AClusterWhoseNodeGoesIsRemadeWithNoNewNodeNearIt)
+{
+    // One frame of frontier, and a hand-made field with a single peak at the camera: one node,
+    // which takes every sample. Then the peak goes: the node is removed and no node is added, so
+    // only the removed node's own record says which clusters must be remade.
+    Pipeline pl;
+    const GridGeometry &g = pl.truth.geometry();
+    const Eigen::Vector3d eye(1.5, 1.5, 1.0);
+    pl.frontier.update(pl.map.integrate(pl.cam.capture(pl.truth, eye, 0.3)));
+    bool peak = true;
+    FunctionDistanceSource source(
+        g, [&](const Cell &c) { return peak ? std::max(0.0, 1.0 - (g.center(c) - eye).norm()) : 0.0; });
+    SkeletonConfig skc;
+    skc.downsample = 2;
+    skc.min_clearance = 0.1;
+    SkeletonGraph graph(
+        source, [](const Eigen::Vector3d &, const Eigen::Vector3d &) { return true; }, skc);
+    const CellBox all{Cell::Zero(), g.dims - Cell::Ones()};
+    graph.update(all);
+    ASSERT_EQ(graph.numNodes(), 1u);
+    FrontierAssignment assign(pl.map, 2.5);
+    assign.update(graph, pl.frontier);
+    ASSERT_FALSE(assign.activatedIds().empty());
+    const int node = assign.activatedIds().front();
+
+    peak = false;
+    graph.update(all);
+    ASSERT_EQ(graph.numNodes(), 0u);
+    ASSERT_TRUE(graph.added().empty());
+    ASSERT_EQ(graph.removed(), std::vector<int>{node});
+    EXPECT_GT(assign.update(graph, pl.frontier), 0);
+    EXPECT_TRUE(assign.consistent(graph));
+    EXPECT_TRUE(assign.activatedIds().empty());
 }
