@@ -128,3 +128,42 @@ TEST(FieldSegments, ColumnReadsEqualCellReadsPackedColumnsIncluded)
     EXPECT_EQ(differ, 0);
     EXPECT_GT(nonzero, 10000);
 }
+
+TEST(FieldSegments, TheFieldNeverOverstatesTheClearanceByTheMargin)
+{
+    // freeRadius() takes half a cell off the field's distance for the field's own error: DynamicEDT3D
+    // propagates obstacle references between neighbours, which can miss the nearest obstacle. Here
+    // the field is held against the exact distance to the nearest non-free centre in the grid,
+    // saturated as the field is, on sampled free cells of the walked map.
+    Walked w;
+    w.walk(5);
+    const GridGeometry &g = w.map.geometry();
+    std::vector<Cell> freeCells, blocked;
+    for (std::size_t i = 0; i < g.size(); ++i)
+        (w.map.state(i) == Voxel::Free ? freeCells : blocked).push_back(g.cellOfIndex(i));
+    ASSERT_GT(freeCells.size(), 10000u);
+    const int reach = (int)std::ceil(w.esdf.maxDistance() / g.res) + 1;
+    std::mt19937 rng(3);
+    std::uniform_int_distribution<std::size_t> pick(0, freeCells.size() - 1);
+    double worst = -1.0;
+    int below = 0;
+    for (int k = 0; k < 3000; ++k)
+    {
+        const Cell c = freeCells[pick(rng)];
+        double exact = w.esdf.maxDistance();
+        for (int dz = -reach; dz <= reach; ++dz)
+            for (int dy = -reach; dy <= reach; ++dy)
+                for (int dx = -reach; dx <= reach; ++dx)
+                {
+                    const Cell o = c + Cell(dx, dy, dz);
+                    if (g.inside(o) && w.map.state(o) != Voxel::Free)
+                        exact = std::min(exact, g.res * Cell(dx, dy, dz).cast<double>().norm());
+                }
+        const double d = w.esdf.distance(c);
+        worst = std::max(worst, d - exact);
+        below += d < exact - 1e-6;
+    }
+    EXPECT_LE(worst, 0.5 * g.res) << "the field overstates a clearance by more than the margin";
+    RecordProperty("worst_overstatement_m", std::to_string(worst));
+    RecordProperty("understated_cells", below);
+}
