@@ -123,48 +123,39 @@ namespace ompl_scope
         // ends keep radius r (a state valid at r can be left), with samples 1 mm inside each end.
         const double len = (b - a).norm();
         const int n = std::max(1, (int)std::ceil(len / (0.5 * g.res)));
-        if (field == nullptr || len < 1e-9)
-        {
-            if (!map_.sphereFree(a, radius_) || !map_.sphereFree(b, radius_))
-                return false;
-            if (len < 1e-9)
-                return true;
-        }
-        const double eps = std::min(1e-3, 0.25 * len), s = len / n;
-        const double rIn = std::sqrt(radius_ * radius_ + 0.25 * s * s);
-        const Eigen::Vector3d u = (b - a) / len;
-        if (field == nullptr)
-        {
-            if (!map_.sphereFree(a + eps * u, rIn) || !map_.sphereFree(b - eps * u, rIn))
-                return false;
-            for (int i = 1; i < n; ++i)
-                if (!map_.sphereFree(a + (b - a) * ((double)i / n), rIn))
-                    return false;
-            return true;
-        }
-        // The same spheres (centre p, radius R) in order along the segment (arc length t). A sphere
-        // inside the last certified ball (centre at tBall, radius rho) is free; otherwise the field
-        // is asked for a new ball, and only a sphere it cannot certify is scanned.
+        // A sphere (centre p at arc length t, radius R) inside the last ball the field certified
+        // free (centre at arc length tBall, radius rho) is free; otherwise the field is asked for a
+        // new ball, and only a sphere it cannot vouch for is scanned cell by cell.
         double tBall = 0.0, rho = -1.0;
         auto sphereFree = [&](const Eigen::Vector3d &p, double t, double R)
         {
-            if (t - tBall + R <= rho)
-                return true;
-            const double r = freeRadius(p, *field);
-            if (r >= R)
+            if (field != nullptr)
             {
-                tBall = t;
-                rho = r;
-                return true;
+                if (std::abs(t - tBall) + R <= rho)
+                    return true;
+                const double r = freeRadius(p, *field);
+                if (r >= R)
+                {
+                    tBall = t;
+                    rho = r;
+                    return true;
+                }
             }
             return map_.sphereFree(p, R);
         };
-        if (!sphereFree(a, 0.0, radius_) || !sphereFree(a + eps * u, eps, rIn))
+        if (!sphereFree(a, 0.0, radius_) || !sphereFree(b, len, radius_))
+            return false;
+        if (len < 1e-9)
+            return true;
+        const double eps = std::min(1e-3, 0.25 * len), s = len / n;
+        const double rIn = std::sqrt(radius_ * radius_ + 0.25 * s * s);
+        const Eigen::Vector3d u = (b - a) / len;
+        if (!sphereFree(a + eps * u, eps, rIn) || !sphereFree(b - eps * u, len - eps, rIn))
             return false;
         for (int i = 1; i < n; ++i)
             if (!sphereFree(a + (b - a) * ((double)i / n), len * ((double)i / n), rIn))
                 return false;
-        return sphereFree(b - eps * u, len - eps, rIn) && sphereFree(b, len, radius_);
+        return true;
     }
 
     std::optional<Eigen::Vector3d> MapValidityChecker::searchStart(const Eigen::Vector3d &p, double escape) const

@@ -203,7 +203,7 @@ namespace ompl_scope
         for (int k = k0; k < k1; k += 64)
         {
             const int m = std::min(64, k1 - k);
-            edt_->distancesOf(l.x(), l.y(), l.z() + k * step, step, m, buf, 1);
+            edt_->distancesOf(l.x(), l.y(), l.z() + k * step, step, m, buf);
             for (int i = 0; i < m; ++i)
                 out[(k + i) * stride] = buf[i] < 0 ? 0.0 : std::min<double>(buf[i] * res, maxDist_);
         }

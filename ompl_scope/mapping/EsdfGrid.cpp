@@ -144,18 +144,18 @@ namespace ompl_scope
         return decode(p[z], x, y, z).dist;
     }
 
-    void EsdfGrid::distancesOf(int x, int y, int z0, int step, int count, float *out, std::ptrdiff_t stride) const
+    void EsdfGrid::distancesOf(int x, int y, int z0, int step, int count, float *out) const
     {
         const std::uint32_t *p = packed_[col(x, y)].get();
         if (p == nullptr)
         {
             const dataCell *c = data[x][y];
             for (int k = 0, z = z0; k < count; ++k, z += step)
-                out[k * stride] = c[z].dist;
+                out[k] = c[z].dist;
             return;
         }
         for (int k = 0, z = z0; k < count; ++k, z += step)
-            out[k * stride] = decode(p[z], x, y, z).dist;
+            out[k] = decode(p[z], x, y, z).dist;
     }
 
     void EsdfGrid::regrid(const Eigen::Vector3i &n, const Eigen::Vector3i &off)

@@ -5,7 +5,6 @@
 
 #include <Eigen/Core>
 
-#include <cstddef>
 #include <cstdint>
 #include <memory>
 #include <vector>
@@ -51,9 +50,9 @@ namespace ompl_scope
 
         /** \brief Distance (cells) of cell x, y, z in whichever form its column is. */
         float distanceOf(int x, int y, int z) const;
-        /** \brief distanceOf(x, y, z0 + k step) for k < count into out[k stride], the column's form
-            looked up once. */
-        void distancesOf(int x, int y, int z0, int step, int count, float *out, std::ptrdiff_t stride) const;
+        /** \brief distanceOf(x, y, z0 + k step) for k < count into out[k], the column's form looked
+            up once. */
+        void distancesOf(int x, int y, int z0, int step, int count, float *out) const;
 
         /** \brief Re-allocates the grid as n cells with the old grid's cell 0 at off (>= 0), moving
             the old live and packed columns over one at a time (freed as they go). */

@@ -147,7 +147,7 @@ namespace ompl_scope
                 if (dz == 0 && dy == 0)
                     continue;  // the row of c: its two neighbours are face neighbours
                 const double *row = c + sxy * dz + sx * dy;
-                if (row[-1] > v || row[1] > v || ((dy == 0 || dz == 0) ? false : row[0] > v))
+                if (row[-1] > v || row[1] > v || (dy != 0 && dz != 0 && row[0] > v))
                     max26 = false;
             }
         if (max26)
@@ -335,22 +335,9 @@ namespace ompl_scope
         const CellBox V = clip(M.inflated(Cell::Ones()));
         // Values of V with a border of zeros (what isCandidate reads outside V).
         const Eigen::Vector3i ext = V.max - V.min + Cell::Constant(3);
-        // Kept between updates (no fresh pages each time); the border is zeroed, the rest filled.
+        // Kept between updates: no fresh pages each time.
         std::vector<double> &vals = vals_;
-        vals.resize((std::size_t)ext.x() * ext.y() * ext.z());
-        {
-            const std::size_t sx = (std::size_t)ext.x(), sxy = sx * (std::size_t)ext.y();
-            std::fill(vals.begin(), vals.begin() + sxy, 0.0);
-            std::fill(vals.end() - sxy, vals.end(), 0.0);
-            for (std::size_t z = 1; z + 1 < (std::size_t)ext.z(); ++z)
-            {
-                double *slab = vals.data() + z * sxy;
-                std::fill(slab, slab + sx, 0.0);
-                std::fill(slab + sxy - sx, slab + sxy, 0.0);
-                for (std::size_t y = 1; y + 1 < (std::size_t)ext.y(); ++y)
-                    slab[y * sx] = slab[y * sx + sx - 1] = 0.0;
-            }
-        }
+        vals.assign((std::size_t)ext.x() * ext.y() * ext.z(), 0.0);
         // Read a column at a time: coarseValue(c) is the field at the block's centre cell, clamped
         // to the grid, and the centres of a coarse column are n cells apart in one fine column.
         {
@@ -358,13 +345,13 @@ namespace ompl_scope
             const std::ptrdiff_t sz = (std::ptrdiff_t)ext.x() * ext.y();
             // Coarse layers whose centre cell is inside the grid; above them the clamped top cell.
             const int zIn = std::min(V.max.z(), (int)floorDiv(dims.z() - 1 - n / 2, n));
+            const int count = std::max(0, zIn - V.min.z() + 1);
             for (int y = V.min.y(); y <= V.max.y(); ++y)
                 for (int x = V.min.x(); x <= V.max.x(); ++x)
                 {
                     double *out = vals.data() + (std::size_t)(x - V.min.x() + 1) +
                                   (std::size_t)ext.x() * (std::size_t)(y - V.min.y() + 1) + (std::size_t)sz;
                     const Cell f = (Cell(x, y, V.min.z()) * n + Cell::Constant(n / 2)).cwiseMin(dims - Cell::Ones());
-                    const int count = std::max(0, zIn - V.min.z() + 1);
                     if (count > 0)
                         source_.distances(f, n, count, out, sz);
                     for (int z = V.min.z() + count; z <= V.max.z(); ++z)
