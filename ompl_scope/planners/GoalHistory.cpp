@@ -40,4 +40,14 @@ namespace ompl_scope
             return std::nullopt;
         return spotOf(goals, 0, 1, radius);
     }
+
+    std::optional<Eigen::Vector3d> goalsLoiter(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                               const Eigen::Vector3d &vehicleAtFirst, const Eigen::Vector3d &vehicleNow,
+                                               double coverage, double radius, double gain)
+    {
+        const auto spot = goalsCircleOneSpot(goals, coverage, radius, gain);
+        if (!spot || (vehicleNow - *spot).norm() > 2 * radius || (vehicleAtFirst - *spot).norm() > 2 * radius)
+            return std::nullopt;
+        return spot;
+    }
 }  // namespace ompl_scope

@@ -93,14 +93,13 @@ namespace ompl_scope
     }
 
     std::optional<Eigen::Vector3d> Simulator::loitering(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                        const Eigen::Vector3d &vehicleAtFirst,
                                                         const Eigen::Vector3d &vehicle) const
     {
         if (goals.size() < loiterWindow())
             return std::nullopt;
-        const auto spot = goalsCircleOneSpot(goals, map_->coverage(), options_.loiter_radius, options_.loiter_gain);
-        if (!spot || (vehicle - *spot).norm() > 2 * options_.loiter_radius)
-            return std::nullopt;
-        return spot;
+        return goalsLoiter(goals, vehicleAtFirst, vehicle, map_->coverage(), options_.loiter_radius,
+                           options_.loiter_gain);
     }
 
     std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> Simulator::alternating(
@@ -134,6 +133,7 @@ namespace ompl_scope
         bool spun{false};
         double spinUntil{-1.0};
         std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
+        std::vector<Eigen::Vector3d> recentFrom;                      // the vehicle when each came
         double lastPlan{-1e9}, busyUntil{0.0}, lastCharge{0.05};
         // Own stream for the charged latency, so that it does not shift the sensor noise draws.
         std::mt19937 latencyRng;
@@ -364,10 +364,15 @@ namespace ompl_scope
         if ((newGoal - st.goal).norm() <= 0.3 && !st.goalVisited)
             return true;
         // Both tests read the same window: the last loiter_goals goals.
+        const Eigen::Vector3d vehicle = st.flight.peek(st.t).p;
         st.recentGoals.emplace_back(newGoal, map_->coverage());
+        st.recentFrom.push_back(vehicle);
         if (st.recentGoals.size() > loiterWindow())
+        {
             st.recentGoals.erase(st.recentGoals.begin(), st.recentGoals.end() - loiterWindow());
-        if (const auto spot = loitering(st.recentGoals, st.flight.peek(st.t).p))
+            st.recentFrom.erase(st.recentFrom.begin(), st.recentFrom.end() - loiterWindow());
+        }
+        if (const auto spot = loitering(st.recentGoals, st.recentFrom.front(), vehicle))
         {
             // A livelock: goals keep circling the spot the vehicle is at, without progress.
             blacklist_.add(*spot, options_.loiter_radius);
@@ -383,6 +388,7 @@ namespace ompl_scope
         else
             return true;
         st.recentGoals.clear();
+        st.recentFrom.clear();
         if (st.loiterStreak > 0 && map_->coverage() - st.loiterStreakCoverage >= options_.loiter_gain)
             st.loiterStreak = 0;
         if (st.loiterStreak++ == 0)

@@ -40,8 +40,9 @@ namespace ompl_scope
             their mean and coverage grew less than loiter_gain over them, the area is blacklisted.
             A goal counts when it differs from the current one by more than 0.3 m, or when it
             repeats a goal the vehicle has already reached and sensed from. The vehicle must be
-            within twice loiter_radius of the spot: goals that shift about a spot still far ahead
-            (a viewpoint re-picked on each replan) are a flight towards it, not a loop. */
+            within twice loiter_radius of the spot now and when the first of those goals came:
+            goals that shift about a spot still far ahead (a viewpoint re-picked on each replan of
+            a long flight through known space) are a flight towards it, not a loop. */
         int loiter_goals{6};
         /** \brief Radius of a loitering area (m). */
         double loiter_radius{1.5};
@@ -119,6 +120,7 @@ namespace ompl_scope
         void initialObservation();
         std::size_t loiterWindow() const;  // goals the loiter and alternation tests read
         std::optional<Eigen::Vector3d> loitering(const std::vector<std::pair<Eigen::Vector3d, double>> &goals,
+                                                 const Eigen::Vector3d &vehicleAtFirst,
                                                  const Eigen::Vector3d &vehicle) const;
         std::optional<std::pair<Eigen::Vector3d, Eigen::Vector3d>> alternating(
             const std::vector<std::pair<Eigen::Vector3d, double>> &goals) const;

@@ -43,6 +43,24 @@ TEST(GoalHistory, AlternationNeedsNoProgressTwoSeparateSpotsAndFourGoals)
     EXPECT_FALSE(goalsAlternate(g, 100.0, 1.5, 2.0));
 }
 
+TEST(GoalHistory, ALoiterNeedsTheVehicleNearTheSpotAllAlongTheWindow)
+{
+    // Six viewpoints of one cluster re-picked within 1 m of (20, 0, 1), no coverage gained.
+    const Eigen::Vector3d spot(20, 0, 1);
+    Goals g;
+    for (int i = 0; i < 6; ++i)
+        g.emplace_back(spot + Eigen::Vector3d(0.3 * (i % 3), 0.2 * (i % 2), 0), 100.0);
+    const Eigen::Vector3d far(5, 0, 1), near(18.5, 0.5, 1), away(24, 0, 1);
+    // A flight towards the spot: the first goal came 15 m off, the vehicle is about to arrive.
+    EXPECT_FALSE(goalsLoiter(g, far, near, 100.5, 1.5, 2.0).has_value());
+    // The vehicle near the spot while every goal came: a loop.
+    const auto s = goalsLoiter(g, near, near, 100.5, 1.5, 2.0);
+    ASSERT_TRUE(s);
+    EXPECT_LT((*s - goalsCircleOneSpot(g, 100.5, 1.5, 2.0).value()).norm(), 1e-12);
+    EXPECT_FALSE(goalsLoiter(g, near, away, 100.5, 1.5, 2.0).has_value());  // it has left
+    EXPECT_FALSE(goalsLoiter(g, near, near, 102.5, 1.5, 2.0).has_value());  // coverage grew
+}
+
 TEST(Blacklist, TimedEntriesExpireAndLastingOnesStay)
 {
     Blacklist b;
