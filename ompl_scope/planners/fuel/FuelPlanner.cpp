@@ -114,10 +114,20 @@ namespace ompl_scope
                 m(0, i + 1) -= lo;
             if (!any)
             {
-                // The bounded A* found nothing: check with a full search before declaring the end.
+                // The bounded A* found nothing: a full search decides whether the run is over. FUEL
+                // never stops while a cluster has viewpoints (a leg its search cannot make costs
+                // 1000 and the tour goes on), so the end is declared only when no viewpoint of any
+                // cluster can be reached; the tops first, as they are the tour's.
                 FrontierCost exact(ctx.checker, ctx.problem.vehicle, FrontierCost::kUnbounded);
                 for (int i = 0; i < n && !any; ++i)
                     any = exact.pathLength(s.position, top[i]->position).has_value();
+                for (int i = 0; i < n && !any; ++i)
+                    for (const Viewpoint &w : E[i].views)
+                        if (&w != top[i] && exact.pathLength(s.position, w.position).has_value())
+                        {
+                            any = true;
+                            break;
+                        }
                 if (!any)
                     return PlanResult{};
             }
