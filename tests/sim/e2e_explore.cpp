@@ -266,20 +266,28 @@ TEST(Explore, BlockedFlightOnACurveBrakesAlongItsPath)
     EXPECT_GE(jsonNumber(s, "coverage_m3"), 1952.3);  // 99.5 % of the observable 1962.1 m^3
 }
 
+// A run of one planner on a procedural problem that must complete with 99.5 % of the observable
+// volume and no collision.
+static void expectCompletes(const std::string &problem, const std::string &planner, int seed, double minCoverage)
+{
+    const fs::path out = freshDir(planner + "_" + problem + "_" + std::to_string(seed));
+    const ToolRun r =
+        explore("--problem " + kSrc + "/problems/" + problem + ".yaml --planner " + planner +
+                " --deterministic --threads 1 --no-replay --seed " + std::to_string(seed) + " --out " + out.string());
+    ASSERT_EQ(r.status, 0) << r.err;
+    const std::string s = slurp(out / "summary.json");
+    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
+    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
+    EXPECT_GE(jsonNumber(s, "coverage_m3"), minCoverage);
+}
+
 // FUEL on problems/office.yaml, seed 7: at 116 s the only clusters left have their top viewpoints
 // on an island of known free space beyond a neck narrower than the vehicle, while other viewpoints
 // of the same clusters can be reached. FUEL goes on while any viewpoint can be reached (its tour
 // and refinement take the reachable ones), so the run covers the office instead of ending at half.
 TEST(Explore, FuelGoesOnWhileAnyViewpointCanBeReached)
 {
-    const fs::path out = freshDir("fuel_office_7");
-    const ToolRun r = explore("--problem " + kSrc + "/problems/office.yaml --planner fuel --deterministic --threads 1" +
-                              " --no-replay --seed 7 --out " + out.string());
-    ASSERT_EQ(r.status, 0) << r.err;
-    const std::string s = slurp(out / "summary.json");
-    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
-    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
-    EXPECT_GE(jsonNumber(s, "coverage_m3"), 1117.5);  // 99.5 % of the observable 1123.1 m^3
+    expectCompletes("office", "fuel", 7, 1117.5);  // 99.5 % of the observable 1123.1 m^3
 }
 
 // FAEP on problems/maze.yaml, seed 16, flies 43 m through explored space towards one cluster
@@ -288,12 +296,5 @@ TEST(Explore, FuelGoesOnWhileAnyViewpointCanBeReached)
 // waits for the vehicle to be near the spot when the window's first goal came.
 TEST(Explore, LongFlightTowardsOneClusterIsNotALoiter)
 {
-    const fs::path out = freshDir("faep_maze_16");
-    const ToolRun r = explore("--problem " + kSrc + "/problems/maze.yaml --planner faep --deterministic --threads 1" +
-                              " --no-replay --seed 16 --out " + out.string());
-    ASSERT_EQ(r.status, 0) << r.err;
-    const std::string s = slurp(out / "summary.json");
-    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
-    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
-    EXPECT_GE(jsonNumber(s, "coverage_m3"), 1169.0);  // 99.5 % of the observable 1174.9 m^3
+    expectCompletes("maze", "faep", 16, 1169.0);  // 99.5 % of the observable 1174.9 m^3
 }
