@@ -28,6 +28,7 @@ import time
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from common import connect, runs  # noqa: E402
+from criteria import criteria_lines  # noqa: E402
 
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 BASELINES = ("fuel", "faep", "racer", "falcon")
@@ -157,6 +158,10 @@ def benchmark_section(study, name, outdir):
     summary = compute_summary(study)
     if summary:
         out += ["", *summary]
+    db = os.path.join(study, "results.db")
+    crit = criteria_lines(db) if os.path.exists(db) else []
+    if len(crit) > 2:
+        out += ["", "SCOPE against the lead criteria (`analysis/criteria.py`):", "", *crit]
     for fig in copy_figures(study, name, outdir):
         out.append(f"\n![{os.path.basename(fig)}]({fig})")
     return out

@@ -174,6 +174,29 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     ASSERT_EQ(run({"/usr/bin/python3", analysis + "gap.py", root() + "/full"}, &out), 0);
     EXPECT_NE(out.find("| +0.0 | +0.0 (best: nearest_frontier) |"), std::string::npos) << out;
     std::filesystem::remove_all(asScope);
+    // criteria.py on a copy of the database whose nearest_frontier runs are filed as SCOPE's and
+    // as FUEL's as well: equal times and speeds pass the time check and the speed's "highest" but
+    // not its 1.8 m/s floor on this small scene, and a 0 % reduction fails.
+    const std::string dup = root() + "/criteria.db";
+    const std::string mk =
+        "import shutil,sqlite3,sys\n"
+        "shutil.copy(sys.argv[1],sys.argv[2])\n"
+        "c=sqlite3.connect(sys.argv[2])\n"
+        "old=c.execute(\"SELECT id FROM plannerConfigs WHERE name='geometric_nearest_frontier'\").fetchone()[0]\n"
+        "c.execute(\"UPDATE plannerConfigs SET name='geometric_scope' WHERE id=?\",(old,))\n"
+        "c.execute(\"INSERT INTO plannerConfigs(name,settings) VALUES('geometric_fuel','')\")\n"
+        "new=c.execute(\"SELECT id FROM plannerConfigs WHERE name='geometric_fuel'\").fetchone()[0]\n"
+        "cols=[r[1] for r in c.execute('PRAGMA table_info(runs)') if r[1] not in ('id','plannerid')]\n"
+        "c.execute('INSERT INTO runs(plannerid,%s) SELECT ?,%s FROM runs WHERE plannerid=?'%(','.join(cols),','.join(cols)),(new,old))\n"
+        "c.commit()\n";
+    ASSERT_EQ(run({"/usr/bin/python3", "-c", mk, root() + "/full/results.db", dup}, &out), 0);
+    ASSERT_EQ(run({"/usr/bin/python3", analysis + "criteria.py", dup}, &out), 0);
+    EXPECT_NE(out.find("| bench_tiny | "), std::string::npos) << out;
+    EXPECT_NE(out.find(" / fuel "), std::string::npos) << out;
+    EXPECT_NE(out.find("| yes | "), std::string::npos) << out;     // the time: equal
+    EXPECT_NE(out.find("| 0.0 % of "), std::string::npos) << out;  // no reduction
+    EXPECT_EQ(out.find("nan"), std::string::npos) << out;
+    EXPECT_NE(runCommand({"/usr/bin/python3", analysis + "criteria.py", root() + "/nope.db"}, out), 0);
     // results.py: the study as Table I and as a scale study, into a document outside the
     // repository (its figures beside it), titled by title.txt, ending with the negative results.
     const std::filesystem::path studies = root() + "/studies", doc = root() + "/doc/RESULTS.md";
