@@ -12,8 +12,8 @@ before) whose built path is more than DETOUR m longer than the straight line fro
 "excess" sums those extra metres, "blocked" counts new goals whose path hint was blocked on the
 map (hint = -1: the trajectory stage's A* found another way). A detour means the planner chose the goal for a cost that did not see the
 way around. "Passed at speed" is the share of the built trajectories that go on beyond their goal
-(goals.csv `passes`); the others come to rest at it (no free tail, or a goal yaw the pass cannot
-reach in time).
+(goals.csv `passes`); the others come to rest at it, counted by cause (goals.csv `stop`): a goal
+yaw the pass cannot reach in time (`yaw_late`), or no free tail past the goal (`no_tail`).
 """
 import bisect
 import math
@@ -61,9 +61,18 @@ def profile(run):
         "above_fast": dt * sum(v >= FAST for v in speed),
         "goals": len(goals),
         "passed": passed_share(goals),
+        "stop_causes": stop_causes(goals),
         **kinds,
         **detours,
     }
+
+
+def stop_causes(goals):
+    """Built trajectories that stop at their goal, by cause (goals.csv `stop`): (yaw late, no tail)."""
+    built = [g for g in goals if g.get("built") == "1"]
+    if not built or "stop" not in built[0]:
+        return None, None
+    return sum(g["stop"] == "yaw_late" for g in built), sum(g["stop"] == "no_tail" for g in built)
 
 
 def passed_share(goals):
@@ -105,14 +114,16 @@ def main(argv):
         raise SystemExit(__doc__)
     profiles = [(run, profile(run.rstrip("/"))) for run in argv[1:]]  # every input read before any output
     print(f"| run | time (s) | < {SLOW} m/s (s) | {SLOW}-{FAST} m/s (s) | >= {FAST} m/s (s) | goals | stops | "
-          f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints | passed at speed |")
-    print("| --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- | --- |")
+          f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints | passed at speed | "
+          f"stopped at: yaw late | no tail |")
+    print("| --- " * 16 + "|")
     for run, p in profiles:
         stops = p["arrival"] + p["reversal"] + p["turn"]
         print(f"| {run} | {p['time']:.1f} | {p['below_slow']:.1f} | {p['between']:.1f} | {p['above_fast']:.1f} | "
               f"{p['goals']} | {stops} | {p['arrival']} | {p['reversal']} | {p['turn']} | "
               + ("- | - | - |" if p["detours"] is None else f"{p['detours']} | {p['excess']:.0f} | {p['blocked']} |")
-              + (" - |" if p["passed"] is None else f" {100 * p['passed']:.0f} % |"))
+              + (" - |" if p["passed"] is None else f" {100 * p['passed']:.0f} % |")
+              + (" - | - |" if p["stop_causes"][0] is None else " {} | {} |".format(*p["stop_causes"])))
 
 
 if __name__ == "__main__":

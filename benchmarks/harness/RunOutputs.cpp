@@ -148,15 +148,20 @@ namespace ompl_scope
                                 for (const auto &c : r.coverage)
                                     os << c.first << ',' << c.second << '\n';
                             });
-        writeFileAtomically(dir + "/goals.csv",
-                            [&](std::ostream &os)
-                            {
-                                os << "t,x,y,z,yaw,built,path_m,hint,passes\n" << std::fixed << std::setprecision(4);
-                                for (const auto &g : r.goals)
-                                    os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw
-                                       << ',' << (g.built ? 1 : 0) << ',' << g.path_m << ',' << g.hint << ','
-                                       << (g.passes ? 1 : 0) << '\n';
-                            });
+        writeFileAtomically(
+            dir + "/goals.csv",
+            [&](std::ostream &os)
+            {
+                os << "t,x,y,z,yaw,built,path_m,hint,passes,stop\n" << std::fixed << std::setprecision(4);
+                for (const auto &g : r.goals)
+                {
+                    // Why a built trajectory stops at its goal: its yaw, or no free tail.
+                    const char *stop = !g.built || g.passes ? "-" : (g.yaw_late ? "yaw_late" : "no_tail");
+                    os << g.t << ',' << g.p.x() << ',' << g.p.y() << ',' << g.p.z() << ',' << g.yaw << ','
+                       << (g.built ? 1 : 0) << ',' << g.path_m << ',' << g.hint << ',' << (g.passes ? 1 : 0) << ','
+                       << stop << '\n';
+                }
+            });
         sim.mirror().writeBinary(dir + "/map.bt");
         writeFileAtomically(dir + "/map_topdown.pgm", [&](std::ostream &os) { writeTopDown(os, sim.map()); });
         planner.writeOutputs(dir);

@@ -40,6 +40,9 @@ namespace ompl_scope
         /** \brief True when the built trajectory passes the goal at speed (it goes on beyond it),
             false when it comes to rest at the goal (no free tail, or a goal yaw the pass cannot reach in time). */
         bool passes{false};
+        /** \brief True when the built trajectory stops at the goal because the goal's yaw needs
+            longer than the flight to it; a built goal neither passed nor yaw-late had no free tail. */
+        bool yaw_late{false};
     };
 
     /** \brief The state of a run at one frame: what the benchmark log samples as progress. */

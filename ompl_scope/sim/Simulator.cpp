@@ -312,6 +312,7 @@ namespace ompl_scope
                 g.path_m = pathLength(a.built->waypoints);
                 g.hint = a.built->fromHint;
                 g.passes = !a.built->tail.empty();
+                g.yaw_late = a.built->yawLate;
             }
             res.goals.push_back(g);
         }

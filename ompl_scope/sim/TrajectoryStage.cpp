@@ -61,8 +61,13 @@ namespace ompl_scope
         TrajectoryResult r = planner_.plan(req);
         if (r.status != PlanStatus::ok)
             return std::nullopt;
-        return StageResult{std::move(r.waypoints), std::move(r.trajectory), fromHint, std::move(r.tail), goal.next,
-                           goal.next_yaw};
+        return StageResult{std::move(r.waypoints),
+                           std::move(r.trajectory),
+                           fromHint,
+                           std::move(r.tail),
+                           goal.next,
+                           goal.next_yaw,
+                           r.yaw_late};
     }
 
     std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built,

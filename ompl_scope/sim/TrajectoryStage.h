@@ -24,6 +24,9 @@ namespace ompl_scope
         std::optional<Eigen::Vector3d> next;
         /** \brief Yaw at next (NaN: none). */
         double next_yaw{std::numeric_limits<double>::quiet_NaN()};
+        /** \brief True when the trajectory stops at the goal because the goal's yaw needs longer
+            than the flight to it (TrajectoryResult::yaw_late). */
+        bool yawLate{false};
     };
 
     /** \brief Start state -> goal pose through the trajectory stage's TrajectoryPlanner (hint

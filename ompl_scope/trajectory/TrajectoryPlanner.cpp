@@ -103,7 +103,10 @@ namespace ompl_scope
                 pass.next_yaw = req.next_yaw;
                 traj = tp.compute(w, req.start_v, req.start_yaw, req.goal_yaw, pass);
                 if (!traj)
+                {
+                    res.yaw_late = tp.stats().yaw_late;
                     res.tail.clear();  // stop at the goal instead (e.g. its yaw needs the time)
+                }
             }
         }
         if (!traj)

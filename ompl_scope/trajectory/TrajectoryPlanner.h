@@ -74,6 +74,9 @@ namespace ompl_scope
         TimeParamStats time_stats;
         /** \brief Waypoints flown on past the goal to rest (empty: the trajectory stops at the goal). */
         Waypoints tail;
+        /** \brief True when a tail was free but the goal's yaw needs longer than the flight to the
+            goal, so that the trajectory stops at the goal to turn there. */
+        bool yaw_late{false};
     };
 
     /** \brief Parameters of TrajectoryPlanner (defaults of the stages in their own structs). */

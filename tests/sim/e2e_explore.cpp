@@ -101,19 +101,23 @@ TEST(Explore, NearestFrontierExploresProceduralMaze)
     std::istringstream goals(slurp(out / "goals.csv"));
     std::string row;
     ASSERT_TRUE(std::getline(goals, row));
-    EXPECT_EQ(row, "t,x,y,z,yaw,built,path_m,hint,passes");
+    EXPECT_EQ(row, "t,x,y,z,yaw,built,path_m,hint,passes,stop");
     int rows = 0, unbuilt = 0, passes = 0;
     double lastT = -1.0;
     while (std::getline(goals, row))
     {
         double t = 0, x, y, z, yaw, pathM = -1.0;
         int built = 0, hint = -1, pass = -1;
-        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d,%d", &t, &x, &y, &z, &yaw, &built, &pathM,
-                              &hint, &pass),
-                  9)
+        char stop[16] = "";
+        ASSERT_EQ(std::sscanf(row.c_str(), "%lf,%lf,%lf,%lf,%lf,%d,%lf,%d,%d,%15s", &t, &x, &y, &z, &yaw, &built,
+                              &pathM, &hint, &pass, stop),
+                  10)
             << row;
-        // Only a built trajectory can pass its goal.
+        // Only a built trajectory can pass its goal; one that does not says why it stops.
         EXPECT_TRUE(pass == 0 || (pass == 1 && built)) << row;
+        const std::string why = stop;
+        EXPECT_EQ(why == "-", !built || pass == 1) << row;
+        EXPECT_TRUE(why == "-" || why == "yaw_late" || why == "no_tail") << row;
         passes += pass;
         // A built path is at least as long as the straight line to the goal; an unbuilt one has none.
         if (built)

@@ -328,9 +328,23 @@ TEST(TrajectoryPlanner, PassesTheGoalAtSpeedAndStopsInKnownFreeSpace)
     TrajectoryResult r = planner.plan(req);
     expectSafe(r);
     ASSERT_EQ(r.tail.size(), 1u);
+    EXPECT_FALSE(r.yaw_late);
     EXPECT_NEAR((r.tail.front() - req.goal_p).normalized().dot(Eigen::Vector3d(0, 1, 0)), 1.0, 1e-9);
     EXPECT_GT(speedAtGoal(r), 0.5);
     EXPECT_LT(r.trajectory.goalTime(), r.trajectory.duration());
+
+    // A goal 0.8 m ahead whose yaw is a half turn away: the tail is free, but the turn needs about
+    // 2 s and the flight well under 1 s, so the trajectory stops at the goal and says why.
+    {
+        TrajectoryRequest near = req;
+        near.goal_p = {3.8, 2, 1.5};
+        near.goal_yaw = 3.0;
+        const TrajectoryResult late = planner.plan(near);
+        ASSERT_EQ(late.status, PlanStatus::ok);
+        EXPECT_TRUE(late.tail.empty());
+        EXPECT_TRUE(late.yaw_late);
+        EXPECT_DOUBLE_EQ(late.trajectory.goalTime(), late.trajectory.duration());
+    }
 
     // The next target behind the wall: the tail runs straight on, and only as far as is free.
     req.goal_p = {8.6, 2, 1.5};
