@@ -60,7 +60,7 @@ TEST(PathSearch, FindsPathAroundWall)
 {
     BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 2.0;  // generous: the machine may be loaded; the expansion count is the point
+    p.time_budget = 1e9;  // the expansion count bounds it: a wall-clock budget would follow the load
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     const Eigen::Vector3d s(2, 2, 1.5), g(18, 2, 1.5);
     auto path = search.search(s, g);
@@ -197,7 +197,7 @@ TEST(PathSearch, BoundsKeepNodesInside)
 {
     BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 2.0;
+    p.time_budget = 1e9;  // bounded by max_expansions, not by the machine's load
     p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap is at y in [8.5, 10]
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     EXPECT_FALSE(search.search({2, 2, 1.5}, {18, 2, 1.5}));
@@ -235,7 +235,7 @@ TEST(Shortcut, NeverInvalidAndDeterministic)
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> X(0.5, 19.5), Y(0.5, 9.5), Z(0.5, 2.5);
     PathSearchParams p;
-    p.time_budget = 2.0;
+    p.time_budget = 1e9;  // bounded by max_expansions, not by the machine's load
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     int tested = 0;
     for (int i = 0; i < 30; ++i)
@@ -264,7 +264,7 @@ TEST(TrajectoryPlanner, PlansAroundWallWithMovingStart)
 {
     BoxWorld w = wallWorld();
     TrajectoryPlannerParams params;
-    params.search.time_budget = 2.0;
+    params.search.time_budget = 1e9;  // bounded by max_expansions, not by the load
     TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
     TrajectoryRequest req;
     req.start_p = {3, 2, 1.5}, req.start_v = {-1.5, 1.0, 0.3};
@@ -299,7 +299,7 @@ TEST(TrajectoryPlanner, PassesTheGoalAtSpeedAndStopsInKnownFreeSpace)
 {
     BoxWorld w = wallWorld();
     TrajectoryPlannerParams params;
-    params.search.time_budget = 2.0;
+    params.search.time_budget = 1e9;  // bounded by max_expansions, not by the load
     TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
     TrajectoryRequest req;
     req.start_p = {3, 2, 1.5}, req.start_v = {1.5, 0, 0};
