@@ -197,7 +197,7 @@ TEST(PathSearch, BoundsKeepNodesInside)
 {
     BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 1e9;  // bounded by max_expansions, not by the machine's load
+    p.time_budget = 1e9;                       // bounded by max_expansions, not by the machine's load
     p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap is at y in [8.5, 10]
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     EXPECT_FALSE(search.search({2, 2, 1.5}, {18, 2, 1.5}));
