@@ -134,6 +134,22 @@ namespace ompl_scope
         double spinUntil{-1.0};
         std::vector<std::pair<Eigen::Vector3d, double>> recentGoals;  // (goal, coverage when issued)
         std::vector<Eigen::Vector3d> recentFrom;                      // the vehicle when each came
+        // The guards' window: the last `window` goals, each with where the vehicle was.
+        void remember(const Eigen::Vector3d &goal, double coverage, const Eigen::Vector3d &vehicle, std::size_t window)
+        {
+            recentGoals.emplace_back(goal, coverage);
+            recentFrom.push_back(vehicle);
+            if (recentGoals.size() > window)
+            {
+                recentGoals.erase(recentGoals.begin(), recentGoals.end() - window);
+                recentFrom.erase(recentFrom.begin(), recentFrom.end() - window);
+            }
+        }
+        void forgetGoals()
+        {
+            recentGoals.clear();
+            recentFrom.clear();
+        }
         double lastPlan{-1e9}, busyUntil{0.0}, lastCharge{0.05};
         // Own stream for the charged latency, so that it does not shift the sensor noise draws.
         std::mt19937 latencyRng;
@@ -366,13 +382,7 @@ namespace ompl_scope
             return true;
         // Both tests read the same window: the last loiter_goals goals.
         const Eigen::Vector3d vehicle = st.flight.peek(st.t).p;
-        st.recentGoals.emplace_back(newGoal, map_->coverage());
-        st.recentFrom.push_back(vehicle);
-        if (st.recentGoals.size() > loiterWindow())
-        {
-            st.recentGoals.erase(st.recentGoals.begin(), st.recentGoals.end() - loiterWindow());
-            st.recentFrom.erase(st.recentFrom.begin(), st.recentFrom.end() - loiterWindow());
-        }
+        st.remember(newGoal, map_->coverage(), vehicle, loiterWindow());
         if (const auto spot = loitering(st.recentGoals, st.recentFrom.front(), vehicle))
         {
             // A livelock: goals keep circling the spot the vehicle is at, without progress.
@@ -388,8 +398,7 @@ namespace ompl_scope
         }
         else
             return true;
-        st.recentGoals.clear();
-        st.recentFrom.clear();
+        st.forgetGoals();
         if (st.loiterStreak > 0 && map_->coverage() - st.loiterStreakCoverage >= options_.loiter_gain)
             st.loiterStreak = 0;
         if (st.loiterStreak++ == 0)

@@ -74,6 +74,21 @@ namespace
         fs::remove_all(d);
         return d;
     }
+
+    // A run of one planner on a procedural problem that must complete with 99.5 % of the observable
+    // volume and no collision.
+    void expectCompletes(const std::string &problem, const std::string &planner, int seed, double minCoverage)
+    {
+        const fs::path out = freshDir(planner + "_" + problem + "_" + std::to_string(seed));
+        const ToolRun r = explore("--problem " + kSrc + "/problems/" + problem + ".yaml --planner " + planner +
+                                  " --deterministic --threads 1 --no-replay --seed " + std::to_string(seed) +
+                                  " --out " + out.string());
+        ASSERT_EQ(r.status, 0) << r.err;
+        const std::string s = slurp(out / "summary.json");
+        EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
+        EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
+        EXPECT_GE(jsonNumber(s, "coverage_m3"), minCoverage);
+    }
 }  // namespace
 
 // A whole exploration of a procedural maze: completes, covers it, never touches the truth,
@@ -268,21 +283,6 @@ TEST(Explore, BlockedFlightOnACurveBrakesAlongItsPath)
     EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
     EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
     EXPECT_GE(jsonNumber(s, "coverage_m3"), 1952.3);  // 99.5 % of the observable 1962.1 m^3
-}
-
-// A run of one planner on a procedural problem that must complete with 99.5 % of the observable
-// volume and no collision.
-static void expectCompletes(const std::string &problem, const std::string &planner, int seed, double minCoverage)
-{
-    const fs::path out = freshDir(planner + "_" + problem + "_" + std::to_string(seed));
-    const ToolRun r =
-        explore("--problem " + kSrc + "/problems/" + problem + ".yaml --planner " + planner +
-                " --deterministic --threads 1 --no-replay --seed " + std::to_string(seed) + " --out " + out.string());
-    ASSERT_EQ(r.status, 0) << r.err;
-    const std::string s = slurp(out / "summary.json");
-    EXPECT_EQ(jsonNumber(s, "collisions"), 0) << s;
-    EXPECT_EQ(jsonString(s, "terminated_by"), "no_reachable_frontier");
-    EXPECT_GE(jsonNumber(s, "coverage_m3"), minCoverage);
 }
 
 // FUEL on problems/office.yaml, seed 7: at 116 s the only clusters left have their top viewpoints
