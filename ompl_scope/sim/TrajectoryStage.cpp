@@ -61,13 +61,15 @@ namespace ompl_scope
         TrajectoryResult r = planner_.plan(req);
         if (r.status != PlanStatus::ok)
             return std::nullopt;
-        return StageResult{std::move(r.waypoints),
-                           std::move(r.trajectory),
-                           fromHint,
-                           std::move(r.tail),
-                           goal.next,
-                           goal.next_yaw,
-                           r.yaw_late};
+        StageResult out;
+        out.waypoints = std::move(r.waypoints);
+        out.trajectory = std::move(r.trajectory);
+        out.fromHint = fromHint;
+        out.tail = std::move(r.tail);
+        out.next = goal.next;
+        out.next_yaw = goal.next_yaw;
+        out.yawLate = r.yaw_late;
+        return out;
     }
 
     std::optional<Trajectory> TrajectoryStage::retime(const TrajectorySample &s, const StageResult &built,
