@@ -46,6 +46,10 @@ namespace
         }
     };
 
+    // The searches here are bounded by max_expansions alone: a wall-clock budget would make a
+    // result follow the machine's load (a loaded sanitizer build runs out of it).
+    constexpr double kNoWallBudget = 1e9;
+
     // 20 x 10 x 3 room with a wall at x = 10 leaving a 1.5 m gap at y in [8.5, 10].
     BoxWorld wallWorld()
     {
@@ -60,7 +64,7 @@ TEST(PathSearch, FindsPathAroundWall)
 {
     BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 1e9;  // the expansion count bounds it: a wall-clock budget would follow the load
+    p.time_budget = kNoWallBudget;
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     const Eigen::Vector3d s(2, 2, 1.5), g(18, 2, 1.5);
     auto path = search.search(s, g);
@@ -137,7 +141,7 @@ TEST(PathSearch, BoundedByWhereTestsFailItFindsTheUnboundedPaths)
         p.heuristic_weight = weight;
         p.max_expansions = 600;
         p.check_edges = false;
-        p.time_budget = 1e9;
+        p.time_budget = kNoWallBudget;
         PathSearch hashed(w.pointFn(), w.segmentFn(), p);
         p.bounds = w.bounds;
         PathSearch dense(w.pointFn(), w.segmentFn(), p);
@@ -172,7 +176,7 @@ TEST(PathSearch, DenseSearchesOnTwoThreadsMatchOneThread)
     PathSearchParams p;
     p.step = 0.4;
     p.max_expansions = 2000;
-    p.time_budget = 1e9;
+    p.time_budget = kNoWallBudget;
     p.bounds = w.bounds;
     auto lengths = [&](std::size_t from, std::size_t step)
     {
@@ -197,7 +201,7 @@ TEST(PathSearch, BoundsKeepNodesInside)
 {
     BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 1e9;                       // bounded by max_expansions, not by the machine's load
+    p.time_budget = kNoWallBudget;
     p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap is at y in [8.5, 10]
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     EXPECT_FALSE(search.search({2, 2, 1.5}, {18, 2, 1.5}));
@@ -214,7 +218,7 @@ TEST(PathSearch, HashedIndexKeepsNodesInsideLargeBounds)
 {
     const BoxWorld w = wallWorld();
     PathSearchParams p;
-    p.time_budget = 1e9;
+    p.time_budget = kNoWallBudget;
     p.bounds = Box3{{0, 0, 0}, {20, 8.0, 3}};  // the gap at y in [8.5, 10] is outside
     PathSearch dense(w.pointFn(), w.segmentFn(), p);
     EXPECT_FALSE(dense.search({2, 2, 1.5}, {18, 2, 1.5}));
@@ -235,7 +239,7 @@ TEST(Shortcut, NeverInvalidAndDeterministic)
     std::mt19937 rng(3);
     std::uniform_real_distribution<double> X(0.5, 19.5), Y(0.5, 9.5), Z(0.5, 2.5);
     PathSearchParams p;
-    p.time_budget = 1e9;  // bounded by max_expansions, not by the machine's load
+    p.time_budget = kNoWallBudget;
     PathSearch search(w.pointFn(), w.segmentFn(), p);
     int tested = 0;
     for (int i = 0; i < 30; ++i)
@@ -264,7 +268,7 @@ TEST(TrajectoryPlanner, PlansAroundWallWithMovingStart)
 {
     BoxWorld w = wallWorld();
     TrajectoryPlannerParams params;
-    params.search.time_budget = 1e9;  // bounded by max_expansions, not by the load
+    params.search.time_budget = kNoWallBudget;
     TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
     TrajectoryRequest req;
     req.start_p = {3, 2, 1.5}, req.start_v = {-1.5, 1.0, 0.3};
@@ -299,7 +303,7 @@ TEST(TrajectoryPlanner, PassesTheGoalAtSpeedAndStopsInKnownFreeSpace)
 {
     BoxWorld w = wallWorld();
     TrajectoryPlannerParams params;
-    params.search.time_budget = 1e9;  // bounded by max_expansions, not by the load
+    params.search.time_budget = kNoWallBudget;
     TrajectoryPlanner planner(w.pointFn(), w.segmentFn(), w.si(), params);
     TrajectoryRequest req;
     req.start_p = {3, 2, 1.5}, req.start_v = {1.5, 0, 0};
