@@ -27,30 +27,30 @@ namespace ompl_scope
         std::vector<Eigen::Vector3d> at(near.size());
         for (std::size_t k = 0; k < near.size(); ++k)
             at[k] = graph.nodes()[near[k]].position;
-        // Beyond this squared distance a node is surely farther than twice the range (its
-        // square root is not needed to tell).
-        const double far2 = 4.0 * range_ * range_ * (1.0 + 1e-9);
+        // A node within range of a sample lies within range + the box's diagonal of the mean (the
+        // samples and the mean are inside the box): only those are tried for the samples.
+        const double reach = range_ + 2.0 * ext + 1e-6;
+        std::vector<std::size_t> close;
+        for (std::size_t k = 0; k < near.size(); ++k)
+            if ((at[k] - c.mean).norm() <= reach)
+                close.push_back(k);
+        // Beyond these squared distances a node is surely farther than the range, or twice the
+        // range (their square roots are not needed to tell).
+        const double in2 = range_ * range_ * (1.0 + 1e-9), far2 = 4.0 * range_ * range_ * (1.0 + 1e-9);
         std::vector<std::pair<double, int>> order;
         for (std::size_t s = 0; s < c.samples.size(); ++s)
         {
             const Eigen::Vector3d &p = c.samples[s];
-            // Only the nodes within range are tried in (distance, id) order; the fallback is the
-            // least (distance, id) within twice the range.
+            // Only the nodes within range are tried, in (distance, id) order.
             order.clear();
-            std::pair<double, int> nearest(0.0, -1);
-            for (std::size_t k = 0; k < near.size(); ++k)
+            for (std::size_t k : close)
             {
                 const double sq = (at[k] - p).squaredNorm();
-                if (sq > far2)
+                if (sq > in2)
                     continue;
                 const double d = std::sqrt(sq);
-                if (!(d <= 2.0 * range_))
-                    continue;
-                const std::pair<double, int> o(d, near[k]);
-                if (nearest.second < 0 || o < nearest)
-                    nearest = o;
                 if (d <= range_)
-                    order.push_back(o);
+                    order.emplace_back(d, near[k]);
             }
             // The nearest usually sees the sample: the least untried node is found by a scan, and
             // what is left after four that do not is sorted once and tried in order.
@@ -67,7 +67,23 @@ namespace ompl_scope
                 }
             }
             if (e.node[s] < 0)
+            {
+                // None in range sees it (rare): the least (distance, id) within twice the range.
+                std::pair<double, int> nearest(0.0, -1);
+                for (std::size_t k = 0; k < near.size(); ++k)
+                {
+                    const double sq = (at[k] - p).squaredNorm();
+                    if (sq > far2)
+                        continue;
+                    const double d = std::sqrt(sq);
+                    if (!(d <= 2.0 * range_))
+                        continue;
+                    const std::pair<double, int> o(d, near[k]);
+                    if (nearest.second < 0 || o < nearest)
+                        nearest = o;
+                }
                 e.node[s] = nearest.second;
+            }
             e.stamp[s] = e.node[s] >= 0 ? graph.nodes()[e.node[s]].stamp : 0;
         }
     }

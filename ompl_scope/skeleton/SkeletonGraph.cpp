@@ -76,6 +76,11 @@ namespace ompl_scope
         ++clears_;
         nodes_.clear();
         buckets_.clear();
+        for (int i = 0; i < 3; ++i)
+        {
+            bucketLo_[i] = 0;
+            bucketHi_[i] = -1;
+        }
         freeIds_.clear();
         std::fill(spacingHead_.begin(), spacingHead_.end(), -1);
         spacingNext_.clear();
@@ -98,9 +103,15 @@ namespace ompl_scope
         const Eigen::Vector3d a = (lo - source_.geometry().origin) / bucket_,
                               b = (hi - source_.geometry().origin) / bucket_;
         std::vector<int> ids;
-        for (long z = (long)std::floor(a.z()); z <= (long)std::floor(b.z()); ++z)
-            for (long y = (long)std::floor(a.y()); y <= (long)std::floor(b.y()); ++y)
-                for (long x = (long)std::floor(a.x()); x <= (long)std::floor(b.x()); ++x)
+        const long x0 = std::max(bucketLo_[0], (long)std::floor(a.x())),
+                   x1 = std::min(bucketHi_[0], (long)std::floor(b.x()));
+        const long y0 = std::max(bucketLo_[1], (long)std::floor(a.y())),
+                   y1 = std::min(bucketHi_[1], (long)std::floor(b.y()));
+        const long z0 = std::max(bucketLo_[2], (long)std::floor(a.z())),
+                   z1 = std::min(bucketHi_[2], (long)std::floor(b.z()));
+        for (long z = z0; z <= z1; ++z)
+            for (long y = y0; y <= y1; ++y)
+                for (long x = x0; x <= x1; ++x)
                 {
                     auto it = buckets_.find(bucketKeyOf(x, y, z));
                     if (it != buckets_.end())
@@ -189,6 +200,16 @@ namespace ompl_scope
             id = (int)nodes_.size() - 1;
         }
         buckets_[bucketKey(p)].push_back(id);
+        {
+            const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
+            const bool first = bucketLo_[0] > bucketHi_[0];
+            for (int i = 0; i < 3; ++i)
+            {
+                const long b = (long)std::floor(q[i]);
+                bucketLo_[i] = first ? b : std::min(bucketLo_[i], b);
+                bucketHi_[i] = first ? b : std::max(bucketHi_[i], b);
+            }
+        }
         if (spacingNext_.size() < nodes_.size())
             spacingNext_.resize(nodes_.size(), -1);
         const long sb = spacingBucket(p);
@@ -240,9 +261,9 @@ namespace ompl_scope
         const int reach = (int)std::ceil(r / bucket_);
         const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
         const long bx = (long)std::floor(q.x()), by = (long)std::floor(q.y()), bz = (long)std::floor(q.z());
-        for (long z = bz - reach; z <= bz + reach; ++z)
-            for (long y = by - reach; y <= by + reach; ++y)
-                for (long x = bx - reach; x <= bx + reach; ++x)
+        for (long z = std::max(bucketLo_[2], bz - reach); z <= std::min(bucketHi_[2], bz + reach); ++z)
+            for (long y = std::max(bucketLo_[1], by - reach); y <= std::min(bucketHi_[1], by + reach); ++y)
+                for (long x = std::max(bucketLo_[0], bx - reach); x <= std::min(bucketHi_[0], bx + reach); ++x)
                 {
                     auto it = buckets_.find(bucketKeyOf(x, y, z));
                     if (it == buckets_.end())

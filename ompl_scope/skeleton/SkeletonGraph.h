@@ -184,6 +184,9 @@ namespace ompl_scope
         double bucket_;
         std::vector<SkeletonNode> nodes_;
         std::unordered_map<long, std::vector<int>> buckets_;
+        // Bucket coordinates that ever held a node (lo > hi: none): a query's loops stay within them
+        // (a tall query box over a low storey hashes a few layers, not all it spans).
+        long bucketLo_[3]{0, 0, 0}, bucketHi_[3]{-1, -1, -1};
         // Dense d_thr grid (head per bucket, next per node id): the suppression test of every
         // candidate reads 27 array slots instead of hashing 27 d_conn buckets.
         double spacing_;
