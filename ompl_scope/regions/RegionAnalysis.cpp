@@ -184,7 +184,9 @@ namespace ompl_scope
                 continue;
             inter[i].emplace_back(j, c);
             inter[j].emplace_back(i, c);
-            if (c >= config.N_thr && dskel(in[i].node, in[j].node) < config.D_prox)
+            // A pair already in one set cannot change the sets (nor their roots): its d_skel is
+            // not needed.
+            if (c >= config.N_thr && uf.find(i) != uf.find(j) && dskel(in[i].node, in[j].node) < config.D_prox)
                 uf.unite(i, j);
         }
         if (cache != nullptr)
