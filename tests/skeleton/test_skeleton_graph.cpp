@@ -365,3 +365,32 @@ TEST(SkeletonGraph, GroupDistancesAreTheLeastFullSearchDistances)
         }
     }
 }
+
+TEST(SkeletonGraph, WithinGivesEveryLiveNodeInRangeByDistance)
+{
+    const TJunctionGraph t;
+    const SkeletonGraph &g = t.graph;
+    const std::vector<int> alive = t.aliveIds();
+    ASSERT_GE(alive.size(), 8u);
+    // Centres inside the graph's extent, beyond it (below, above and to the side of every node),
+    // and radii from one bucket to past the whole graph.
+    const std::vector<Eigen::Vector3d> centres{{5.0, 1.5, 0.8}, {0.0, 0.0, -3.0}, {5.0, 7.0, 6.0}, {20.0, 1.5, 0.8}};
+    for (const Eigen::Vector3d &p : centres)
+        for (double r : {0.5, 1.5, 3.0, 12.0})
+        {
+            std::vector<std::pair<double, int>> brute;
+            for (int id : alive)
+            {
+                const double d = (g.nodes()[id].position - p).norm();
+                if (d <= r)
+                    brute.emplace_back(d, id);
+            }
+            std::sort(brute.begin(), brute.end());
+            std::vector<int> want;
+            for (const auto &b : brute)
+                want.push_back(b.second);
+            EXPECT_EQ(g.within(p, r), want) << "p = " << p.transpose() << ", r = " << r;
+        }
+    // The farthest query reaches every node.
+    EXPECT_EQ(g.within(Eigen::Vector3d(5.0, 1.5, 0.8), 12.0).size(), alive.size());
+}
