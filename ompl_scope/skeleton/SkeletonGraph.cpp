@@ -90,10 +90,16 @@ namespace ompl_scope
         alive_ = 0;
     }
 
-    long SkeletonGraph::bucketKey(const Eigen::Vector3d &p) const
+    Eigen::Matrix<long, 3, 1> SkeletonGraph::bucketOf(const Eigen::Vector3d &p) const
     {
         const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
-        return bucketKeyOf((long)std::floor(q.x()), (long)std::floor(q.y()), (long)std::floor(q.z()));
+        return Eigen::Matrix<long, 3, 1>((long)std::floor(q.x()), (long)std::floor(q.y()), (long)std::floor(q.z()));
+    }
+
+    long SkeletonGraph::bucketKey(const Eigen::Vector3d &p) const
+    {
+        const Eigen::Matrix<long, 3, 1> b = bucketOf(p);
+        return bucketKeyOf(b.x(), b.y(), b.z());
     }
 
     std::vector<int> SkeletonGraph::idsInBuckets(const Eigen::Vector3d &lo, const Eigen::Vector3d &hi) const
@@ -201,13 +207,12 @@ namespace ompl_scope
         }
         buckets_[bucketKey(p)].push_back(id);
         {
-            const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
+            const Eigen::Matrix<long, 3, 1> b = bucketOf(p);
             const bool first = bucketLo_[0] > bucketHi_[0];
             for (int i = 0; i < 3; ++i)
             {
-                const long b = (long)std::floor(q[i]);
-                bucketLo_[i] = first ? b : std::min(bucketLo_[i], b);
-                bucketHi_[i] = first ? b : std::max(bucketHi_[i], b);
+                bucketLo_[i] = first ? b[i] : std::min(bucketLo_[i], b[i]);
+                bucketHi_[i] = first ? b[i] : std::max(bucketHi_[i], b[i]);
             }
         }
         if (spacingNext_.size() < nodes_.size())

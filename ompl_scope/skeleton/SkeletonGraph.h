@@ -161,6 +161,8 @@ namespace ompl_scope
         GraphSearch searchUntil(const std::vector<std::pair<int, double>> &sources, double maxDist,
                                 const std::vector<int> *targets) const;
         long bucketKey(const Eigen::Vector3d &p) const;
+        // Integer coordinates of the d_conn bucket holding p.
+        Eigen::Matrix<long, 3, 1> bucketOf(const Eigen::Vector3d &p) const;
         // Key of the d_conn bucket with integer coordinates (x, y, z), each within +-512.
         static long bucketKeyOf(long x, long y, long z) { return ((z + 512) * 1024 + (y + 512)) * 1024 + (x + 512); }
         std::vector<int> idsInBuckets(const Eigen::Vector3d &lo, const Eigen::Vector3d &hi) const;
