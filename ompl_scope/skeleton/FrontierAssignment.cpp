@@ -115,20 +115,21 @@ namespace ompl_scope
                 if (n < (int)nodes_.size())
                     for (const auto &cc : nodes_[n].clusters)
                         suspects.insert(cc.first);
-        std::unordered_set<int> live;
+        // Entries of the clusters still live carry this update's mark; the others are dropped below.
+        ++updates_;
         int recomputed = 0;
         for (const FrontierCluster &c : frontier.clusters())
         {
             if (c.viewpoints.empty())
                 continue;
-            live.insert(c.id);
             auto it = byCluster_.find(c.id);
             bool redo = it == byCluster_.end();
             if (!redo)
             {
-                const Entry &e = it->second;
+                Entry &e = it->second;
+                e.mark = updates_;
                 if (unchanged || oneUpdate)
-                    redo = orphans_.count(c.id) > 0 || suspects.count(c.id) > 0;
+                    redo = e.orphan || (!suspects.empty() && suspects.count(c.id) > 0);
                 else
                     for (std::size_t s = 0; s < e.node.size(); ++s)
                         if (e.node[s] < 0 || e.node[s] >= (int)gn.size() || !gn[e.node[s]].alive ||
@@ -144,24 +145,21 @@ namespace ompl_scope
             if (redo)
             {
                 Entry &e = byCluster_[c.id];
+                e.mark = updates_;
                 markEntry(e);
                 assign(graph, c, e);
                 markEntry(e);
-                if (std::find(e.node.begin(), e.node.end(), -1) != e.node.end())
-                    orphans_.insert(c.id);
-                else
-                    orphans_.erase(c.id);
+                e.orphan = std::find(e.node.begin(), e.node.end(), -1) != e.node.end();
                 remade.push_back(c.id);
                 ++recomputed;
             }
         }
         for (auto it = byCluster_.begin(); it != byCluster_.end();)
-            if (live.count(it->first))
+            if (it->second.mark == updates_)
                 ++it;
             else
             {
                 markEntry(it->second);
-                orphans_.erase(it->first);
                 it = byCluster_.erase(it);
             }
         seen_ = &graph;

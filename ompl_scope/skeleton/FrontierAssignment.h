@@ -5,7 +5,6 @@
 #include "ompl_scope/skeleton/SkeletonGraph.h"
 
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 namespace ompl_scope
@@ -39,7 +38,6 @@ namespace ompl_scope
         {
             byCluster_.clear();
             nodes_.clear();
-            orphans_.clear();
             seen_ = nullptr;
         }
         /** \brief Brings the assignment up to date after graph.update(). Returns clusters recomputed. */
@@ -66,6 +64,8 @@ namespace ompl_scope
             Eigen::Vector3d mean{0, 0, 0};
             std::vector<int> node;           // per sample, -1 when none
             std::vector<std::size_t> stamp;  // the node's stamp when assigned (ids are reused)
+            bool orphan{false};              // a sample no node took: remade every update
+            std::size_t mark{0};             // the last update that found the cluster live
         };
         void assign(const SkeletonGraph &graph, const FrontierCluster &c, Entry &e) const;
         // Adds cluster cid's samples to their nodes' aggregates (only those marked in only, if given).
@@ -76,8 +76,7 @@ namespace ompl_scope
         double range_;
         std::unordered_map<int, Entry> byCluster_;
         std::vector<NodeFrontier> nodes_;
-        // Clusters with a sample no node took (remade every update).
-        std::unordered_set<int> orphans_;
+        std::size_t updates_{0};  // update() calls, the marks of the live entries
         // The graph and its revision at the last update: after one graph update, the entries with a
         // removed node are those of the removed nodes' clusters, so the entries need no scan.
         const SkeletonGraph *seen_{nullptr};
