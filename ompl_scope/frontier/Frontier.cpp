@@ -32,6 +32,7 @@ namespace ompl_scope
         label_.reset();
         nFrontier_ = 0;
         clusters_.clear();
+        indexOfId_.clear();
         removed_.clear();
         added_.clear();
         groupOf_.clear();
@@ -42,10 +43,9 @@ namespace ompl_scope
 
     const FrontierCluster *FrontierManager::find(int id) const
     {
-        for (const auto &c : clusters_)
-            if (c.id == id)
-                return &c;
-        return nullptr;
+        if (id < 0 || id >= (int)indexOfId_.size() || indexOfId_[id] < 0)
+            return nullptr;
+        return &clusters_[indexOfId_[id]];
     }
 
     const FrontierCluster *FrontierManager::clusterWithViewpointNear(const Eigen::Vector3d &p, double r) const
@@ -102,6 +102,12 @@ namespace ompl_scope
         std::vector<FrontierCluster> old;
         const std::vector<std::size_t> seeds = releaseGroups(touchedGroups(dirty), dirty, old);
         adopt(old, scanComponents(seeds));
+        // The released clusters left gaps and the kept and new ones were appended: index them anew.
+        indexOfId_.resize(nextId_, -1);
+        for (int id : removed_)
+            indexOfId_[id] = -1;
+        for (std::size_t k = 0; k < clusters_.size(); ++k)
+            indexOfId_[clusters_[k].id] = (int)k;
     }
 
     std::vector<std::size_t> FrontierManager::reflag(const MapUpdate &upd)

@@ -88,7 +88,7 @@ namespace ompl_scope
         void update(const MapUpdate &update);
         /** \brief Live clusters. */
         const std::vector<FrontierCluster> &clusters() const { return clusters_; }
-        /** \brief Cluster with this id, or nullptr. */
+        /** \brief Cluster with this id, or nullptr (an index lookup). */
         const FrontierCluster *find(int id) const;
         /** \brief The first live cluster (in clusters() order) with a viewpoint closer than r to p,
             or nullptr. Clusters are re-made (new id) whenever their cells change, which happens
@@ -151,6 +151,7 @@ namespace ompl_scope
         std::vector<std::size_t> seenList_;  // the cells marked kSeen, to clear them
         std::size_t nFrontier_{0};
         std::vector<FrontierCluster> clusters_;
+        std::vector<int> indexOfId_;  // cluster id -> index in clusters_, -1 when gone (ids ascend from 0)
         std::vector<int> removed_, added_;
         std::unordered_map<int, int> groupOf_;  // cluster id -> group
         int nextId_{0};
