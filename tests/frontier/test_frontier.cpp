@@ -248,6 +248,7 @@ TEST(FrontierManager, IncrementalMatchesBruteForceAndFromScratch)
     FrontierManager fm(map, cam, 0.2, frontierConfig());
     int withViewpoints = 0;
     std::size_t maxClusters = 0;
+    std::set<int> everSeen;
     for (std::size_t k = 0; k < kPoses.size(); ++k)
     {
         fm.update(map.integrate(cam.capture(truth, kPoses[k].p, kPoses[k].yaw)));
@@ -260,8 +261,22 @@ TEST(FrontierManager, IncrementalMatchesBruteForceAndFromScratch)
             EXPECT_NE(fm.find(id), nullptr);
         for (int id : fm.removed())
             EXPECT_EQ(fm.find(id), nullptr);
+        // find() gives each live cluster itself, and nothing for every id no longer live.
+        std::set<int> live;
+        for (const FrontierCluster &c : fm.clusters())
+        {
+            EXPECT_EQ(fm.find(c.id), &c) << "cluster " << c.id << " after frame " << k;
+            live.insert(c.id);
+            everSeen.insert(c.id);
+        }
+        for (int id : everSeen)
+            if (!live.count(id))
+                EXPECT_EQ(fm.find(id), nullptr) << "cluster " << id << " after frame " << k;
+        EXPECT_EQ(fm.find(-1), nullptr);
+        EXPECT_EQ(fm.find(1 << 20), nullptr);
     }
     EXPECT_GE(maxClusters, 2u);
+    EXPECT_GT(everSeen.size(), maxClusters);  // some clusters were remade
     EXPECT_GT(withViewpoints, 0);
     // From scratch: one update listing every known cell gives the same clustered cells.
     FrontierManager scratch(map, cam, 0.2, frontierConfig());
@@ -278,6 +293,8 @@ TEST(FrontierManager, IncrementalMatchesBruteForceAndFromScratch)
     // reset() forgets everything.
     fm.reset();
     EXPECT_TRUE(fm.clusters().empty());
+    for (int id : everSeen)
+        EXPECT_EQ(fm.find(id), nullptr);
     EXPECT_EQ(fm.frontierCells(), 0u);
     EXPECT_EQ(fm.updates(), 0u);
 }
