@@ -106,15 +106,11 @@ namespace ompl_scope
     {
         // Every live node inside [lo, hi] (and others of the same buckets), ascending: the loops
         // over them visit the nodes a whole-graph loop would act on, in its order.
-        const Eigen::Vector3d a = (lo - source_.geometry().origin) / bucket_,
-                              b = (hi - source_.geometry().origin) / bucket_;
+        const Eigen::Matrix<long, 3, 1> a = bucketOf(lo), b = bucketOf(hi);
         std::vector<int> ids;
-        const long x0 = std::max(bucketLo_[0], (long)std::floor(a.x())),
-                   x1 = std::min(bucketHi_[0], (long)std::floor(b.x()));
-        const long y0 = std::max(bucketLo_[1], (long)std::floor(a.y())),
-                   y1 = std::min(bucketHi_[1], (long)std::floor(b.y()));
-        const long z0 = std::max(bucketLo_[2], (long)std::floor(a.z())),
-                   z1 = std::min(bucketHi_[2], (long)std::floor(b.z()));
+        const long x0 = std::max(bucketLo_[0], a.x()), x1 = std::min(bucketHi_[0], b.x());
+        const long y0 = std::max(bucketLo_[1], a.y()), y1 = std::min(bucketHi_[1], b.y());
+        const long z0 = std::max(bucketLo_[2], a.z()), z1 = std::min(bucketHi_[2], b.z());
         for (long z = z0; z <= z1; ++z)
             for (long y = y0; y <= y1; ++y)
                 for (long x = x0; x <= x1; ++x)
@@ -205,9 +201,9 @@ namespace ompl_scope
             nodes_.push_back(n);
             id = (int)nodes_.size() - 1;
         }
-        buckets_[bucketKey(p)].push_back(id);
         {
             const Eigen::Matrix<long, 3, 1> b = bucketOf(p);
+            buckets_[bucketKeyOf(b.x(), b.y(), b.z())].push_back(id);
             const bool first = bucketLo_[0] > bucketHi_[0];
             for (int i = 0; i < 3; ++i)
             {
@@ -264,8 +260,8 @@ namespace ompl_scope
     {
         std::vector<std::pair<double, int>> found;
         const int reach = (int)std::ceil(r / bucket_);
-        const Eigen::Vector3d q = (p - source_.geometry().origin) / bucket_;
-        const long bx = (long)std::floor(q.x()), by = (long)std::floor(q.y()), bz = (long)std::floor(q.z());
+        const Eigen::Matrix<long, 3, 1> c = bucketOf(p);
+        const long bx = c.x(), by = c.y(), bz = c.z();
         for (long z = std::max(bucketLo_[2], bz - reach); z <= std::min(bucketHi_[2], bz + reach); ++z)
             for (long y = std::max(bucketLo_[1], by - reach); y <= std::min(bucketHi_[1], by + reach); ++y)
                 for (long x = std::max(bucketLo_[0], bx - reach); x <= std::min(bucketHi_[0], bx + reach); ++x)
