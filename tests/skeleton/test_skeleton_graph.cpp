@@ -366,6 +366,56 @@ TEST(SkeletonGraph, GroupDistancesAreTheLeastFullSearchDistances)
     }
 }
 
+TEST(SkeletonGraph, GroupDistancesOnARingAreTheLeastFullSearchDistances)
+{
+    // A square ring corridor with a stub off one side: two ways round between most node pairs,
+    // chains of two-edge nodes between the groups, a junction and a dead end. Groups of one or two
+    // nodes spread round the ring, every pair of them compared with search().
+    Field f(100, 100, 16);
+    f.carve(Cell(10, 10, 3), Cell(89, 19, 12));
+    f.carve(Cell(10, 80, 3), Cell(89, 89, 12));
+    f.carve(Cell(10, 10, 3), Cell(19, 89, 12));
+    f.carve(Cell(80, 10, 3), Cell(89, 89, 12));
+    f.carve(Cell(45, 20, 3), Cell(54, 45, 12));
+    f.compute();
+    FunctionDistanceSource source{f.g, [&f](const Cell &c) { return f.dist[f.g.index(c)]; }};
+    SkeletonGraph g{source, [&f](const Eigen::Vector3d &a, const Eigen::Vector3d &b) { return f.segFree(a, b); },
+                    cfg()};
+    g.rebuild();
+    std::vector<int> alive;
+    int twoEdges = 0;
+    for (int i = 0; i < (int)g.nodes().size(); ++i)
+        if (g.nodes()[i].alive)
+        {
+            alive.push_back(i);
+            twoEdges += g.nodes()[i].adj.size() == 2;
+        }
+    const int m = (int)alive.size();
+    ASSERT_GE(m, 16);
+    ASSERT_GE(twoEdges, m / 2);  // chains to contract
+    std::vector<std::vector<int>> groups;
+    for (int k = 0; k < 6; ++k)
+        groups.push_back(k % 2 ? std::vector<int>{alive[k * m / 6]} :
+                                 std::vector<int>{alive[k * m / 6], alive[(k * m / 6 + m / 2) % m]});
+    const std::vector<std::vector<double>> d = g.groupDistances(groups);
+    ASSERT_EQ(d.size(), groups.size());
+    for (std::size_t i = 0; i + 1 < groups.size(); ++i)
+    {
+        std::vector<std::pair<int, double>> src;
+        for (int id : groups[i])
+            src.emplace_back(id, 0.0);
+        const GraphSearch full = g.search(src);
+        for (std::size_t j = i + 1; j < groups.size(); ++j)
+        {
+            double least = SkeletonGraph::kInf;
+            for (int id : groups[j])
+                least = std::min(least, full.dist[id]);
+            EXPECT_EQ(d[i][j], least) << "groups " << i << ", " << j;
+            EXPECT_LT(d[i][j], SkeletonGraph::kInf);
+        }
+    }
+}
+
 TEST(SkeletonGraph, WithinGivesEveryLiveNodeInRangeByDistance)
 {
     const TJunctionGraph t;
