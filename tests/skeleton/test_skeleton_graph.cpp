@@ -110,6 +110,28 @@ namespace
             return ids;
         }
     };
+    // Every entry j > i of groupDistances(groups) is the least distance search() gives from group
+    // i's nodes to a node of group j (ids beyond the graph count for nothing), and is finite.
+    void expectLeastSearchDistances(const SkeletonGraph &g, const std::vector<std::vector<int>> &groups,
+                                    const std::vector<std::vector<double>> &d)
+    {
+        for (std::size_t i = 0; i + 1 < groups.size(); ++i)
+        {
+            std::vector<std::pair<int, double>> src;
+            for (int id : groups[i])
+                src.emplace_back(id, 0.0);
+            const GraphSearch full = g.search(src);
+            for (std::size_t j = i + 1; j < groups.size(); ++j)
+            {
+                double least = SkeletonGraph::kInf;
+                for (int id : groups[j])
+                    if (id < (int)full.dist.size())
+                        least = std::min(least, full.dist[id]);
+                EXPECT_EQ(d[i][j], least) << "groups " << i << ", " << j;
+                EXPECT_LT(d[i][j], SkeletonGraph::kInf);
+            }
+        }
+    }
 }  // namespace
 
 TEST(SkeletonGraph, CorridorGivesAChain)
@@ -348,22 +370,7 @@ TEST(SkeletonGraph, GroupDistancesAreTheLeastFullSearchDistances)
     const std::vector<std::vector<double>> d = g.groupDistances(groups);
     ASSERT_EQ(d.size(), groups.size());
     EXPECT_TRUE(d.back().empty());
-    for (std::size_t i = 0; i + 1 < groups.size(); ++i)
-    {
-        std::vector<std::pair<int, double>> src;
-        for (int id : groups[i])
-            src.emplace_back(id, 0.0);
-        const GraphSearch full = g.search(src);
-        for (std::size_t j = i + 1; j < groups.size(); ++j)
-        {
-            double least = SkeletonGraph::kInf;
-            for (int id : groups[j])
-                if (id < (int)full.dist.size())
-                    least = std::min(least, full.dist[id]);
-            EXPECT_EQ(d[i][j], least) << "groups " << i << ", " << j;
-            EXPECT_LT(d[i][j], SkeletonGraph::kInf);
-        }
-    }
+    expectLeastSearchDistances(g, groups, d);
 }
 
 TEST(SkeletonGraph, GroupDistancesOnARingAreTheLeastFullSearchDistances)
@@ -392,28 +399,14 @@ TEST(SkeletonGraph, GroupDistancesOnARingAreTheLeastFullSearchDistances)
         }
     const int m = (int)alive.size();
     ASSERT_GE(m, 16);
-    ASSERT_GE(twoEdges, m / 2);  // chains to contract
+    ASSERT_GE(twoEdges, m / 2);  // chains of two-edge nodes between the groups
     std::vector<std::vector<int>> groups;
     for (int k = 0; k < 6; ++k)
         groups.push_back(k % 2 ? std::vector<int>{alive[k * m / 6]} :
                                  std::vector<int>{alive[k * m / 6], alive[(k * m / 6 + m / 2) % m]});
     const std::vector<std::vector<double>> d = g.groupDistances(groups);
     ASSERT_EQ(d.size(), groups.size());
-    for (std::size_t i = 0; i + 1 < groups.size(); ++i)
-    {
-        std::vector<std::pair<int, double>> src;
-        for (int id : groups[i])
-            src.emplace_back(id, 0.0);
-        const GraphSearch full = g.search(src);
-        for (std::size_t j = i + 1; j < groups.size(); ++j)
-        {
-            double least = SkeletonGraph::kInf;
-            for (int id : groups[j])
-                least = std::min(least, full.dist[id]);
-            EXPECT_EQ(d[i][j], least) << "groups " << i << ", " << j;
-            EXPECT_LT(d[i][j], SkeletonGraph::kInf);
-        }
-    }
+    expectLeastSearchDistances(g, groups, d);
 }
 
 TEST(SkeletonGraph, WithinGivesEveryLiveNodeInRangeByDistance)
