@@ -8,7 +8,10 @@ namespace ompl_scope
 {
     namespace
     {
-        // Cap of the truth's block distances: jumps of up to 7 blocks (2.8 m at 0.1 m cells).
+        // Cap of the truth's block distances: 1, so a ray steps over each empty block and never
+        // jumps. A jump recomputes the crossing times (a division per axis), which costs more than
+        // the few block steps it saves in rooms and corridors a few metres wide (cap 8: 14 % more
+        // capture instructions per frame over a flight in the 25 x 25 maze, bench_perception).
         constexpr int kEmptyCap = 1;
 
         // Portable uniform and normal draws (std distributions differ between libraries).
