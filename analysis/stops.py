@@ -14,6 +14,10 @@ map (hint = -1: the trajectory stage's A* found another way). A detour means the
 way around. "Passed at speed" is the share of the built trajectories that go on beyond their goal
 (goals.csv `passes`); the others come to rest at it, counted by cause (goals.csv `stop`): a goal
 yaw the pass cannot reach in time (`yaw_late`), or no free tail past the goal (`no_tail`).
+
+"Off the velocity" is the median horizontal angle between the vehicle's velocity and the
+straight line to each new goal, over the new goals set while it flew faster than SLOW: how far
+the planner turns the flight at each choice (every turn has to be flown).
 """
 import bisect
 import math
@@ -55,6 +59,7 @@ def profile(run):
             fast_at = None
     detours = detour_stats(traj, goals, run)
     return {
+        "off_velocity": off_velocity(traj, goals),
         "time": traj[-1]["t"],
         "below_slow": dt * sum(v < SLOW for v in speed),
         "between": dt * sum(SLOW <= v < FAST for v in speed),
@@ -65,6 +70,31 @@ def profile(run):
         **kinds,
         **detours,
     }
+
+
+def off_velocity(traj, goals):
+    """Median angle (degrees) between the horizontal velocity and the line to each new goal set
+    at more than SLOW m/s; None when there is none."""
+    tt = [r["t"] for r in traj]
+    angles = []
+    last = None
+    for g in goals:
+        p = (g["x"], g["y"], g["z"])
+        if last is not None and math.dist(p, last) <= 0.3:
+            continue
+        last = p
+        k = max(0, min(len(traj) - 1, bisect.bisect_left(tt, g["t"])))
+        v = (traj[k]["vx"], traj[k]["vy"])
+        d = (g["x"] - traj[k]["x"], g["y"] - traj[k]["y"])
+        if math.hypot(*v) <= SLOW or math.hypot(*d) < 1e-6:
+            continue
+        cos = (v[0] * d[0] + v[1] * d[1]) / (math.hypot(*v) * math.hypot(*d))
+        angles.append(math.degrees(math.acos(max(-1.0, min(1.0, cos)))))
+    if not angles:
+        return None
+    angles.sort()
+    n = len(angles)
+    return angles[n // 2] if n % 2 else 0.5 * (angles[n // 2 - 1] + angles[n // 2])
 
 
 def stop_causes(goals):
@@ -115,15 +145,16 @@ def main(argv):
     profiles = [(run, profile(run.rstrip("/"))) for run in argv[1:]]  # every input read before any output
     print(f"| run | time (s) | < {SLOW} m/s (s) | {SLOW}-{FAST} m/s (s) | >= {FAST} m/s (s) | goals | stops | "
           f"arrivals | reversals | turns | detours > {DETOUR:g} m | excess (m) | blocked hints | passed at speed | "
-          f"stopped at: yaw late | no tail |")
-    print("| --- " * 16 + "|")
+          f"stopped at: yaw late | no tail | new goal off the velocity (median, deg) |")
+    print("| --- " * 17 + "|")
     for run, p in profiles:
         stops = p["arrival"] + p["reversal"] + p["turn"]
         print(f"| {run} | {p['time']:.1f} | {p['below_slow']:.1f} | {p['between']:.1f} | {p['above_fast']:.1f} | "
               f"{p['goals']} | {stops} | {p['arrival']} | {p['reversal']} | {p['turn']} | "
               + ("- | - | - |" if p["detours"] is None else f"{p['detours']} | {p['excess']:.0f} | {p['blocked']} |")
               + (" - |" if p["passed"] is None else f" {100 * p['passed']:.0f} % |")
-              + (" - | - |" if p["stop_causes"][0] is None else " {} | {} |".format(*p["stop_causes"])))
+              + (" - | - |" if p["stop_causes"][0] is None else " {} | {} |".format(*p["stop_causes"]))
+              + (" - |" if p["off_velocity"] is None else f" {p['off_velocity']:.0f} |"))
 
 
 if __name__ == "__main__":

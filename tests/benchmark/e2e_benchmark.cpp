@@ -159,6 +159,7 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     EXPECT_EQ(out.find("| - | - | - |"), std::string::npos) << out;
     EXPECT_NE(out.find(" % | "), std::string::npos) << out;        // the share passed at speed,
     EXPECT_EQ(out.find("| - | - |\n"), std::string::npos) << out;  // and the stops by cause
+    EXPECT_NE(out.find("| new goal off the velocity (median, deg) |"), std::string::npos) << out;
     // pace.py on the study: a row per scene and planner, its shares and the yawing columns filled.
     ASSERT_EQ(run({"/usr/bin/python3", analysis + "pace.py", root() + "/full"}, &out), 0);
     EXPECT_NE(out.find("| bench_tiny | nearest_frontier | "), std::string::npos) << out;
