@@ -21,6 +21,7 @@ atomically.
 """
 import json
 import os
+import re
 import shutil
 import subprocess
 import sys
@@ -308,9 +309,13 @@ def main(argv):
     # Committed analyses and the negative results (benchmarks/results/*.md), each under its title.
     notes = os.path.join(ROOT, "benchmarks", "results")
     names = sorted(f for f in os.listdir(notes) if f.endswith(".md")) if os.path.isdir(notes) else []
+    # Their links are relative to their own folder: rewritten relative to the document's.
+    prefix = os.path.relpath(notes, os.path.dirname(os.path.abspath(out)))
+    relink = re.compile(r"\]\((?!https?:|#|/|mailto:)([^)\s]+)\)")
     for f in sorted(names, key=lambda n: n == "negative.md"):  # the negative results last
         with open(os.path.join(notes, f)) as fh:
-            text = fh.read().strip().split("\n")
+            text = relink.sub(lambda m: "](" + os.path.normpath(os.path.join(prefix, m.group(1))) + ")",
+                              fh.read()).strip().split("\n")
         title = text[0][2:] if text and text[0].startswith("# ") else f[:-3]
         doc += [f"## {title}", "", "\n".join(text[1:] if text[0].startswith("# ") else text).strip(), ""]
     tmp = f"{out}.tmp.{os.getpid()}"

@@ -14,6 +14,7 @@
 #include <filesystem>
 #include <fstream>
 #include <map>
+#include <regex>
 #include <thread>
 
 namespace fs = std::filesystem;
@@ -223,6 +224,13 @@ TEST_F(BenchmarkE2E, AnalysisScriptsReadTheStudy)
     EXPECT_NE(text.rfind("## Negative results"), std::string::npos) << text;
     EXPECT_GT(text.rfind("## Negative results"), text.find("## The tiny study"));
     EXPECT_TRUE(std::filesystem::exists(doc.parent_path() / "results" / "scale" / "tiny" / "scale.md"));
+    // Every figure it shows is found from the document's folder: the study's copies beside it, and
+    // those of the committed analyses (benchmarks/results/*.md) in the repository.
+    int figures = 0;
+    const std::regex link(R"(\]\(([^)\s]+\.png)\))");
+    for (auto it = std::sregex_iterator(text.begin(), text.end(), link); it != std::sregex_iterator(); ++it, ++figures)
+        EXPECT_TRUE(std::filesystem::exists(doc.parent_path() / (*it)[1].str())) << (*it)[1].str();
+    EXPECT_GT(figures, 0);
     std::filesystem::remove(root() + "/full/title.txt");
     // A studies folder without any study is an error that names it, and writes nothing.
     std::filesystem::create_directories(root() + "/empty_studies");
