@@ -22,6 +22,7 @@ the planner turns the flight at each choice (every turn has to be flown).
 import bisect
 import math
 import os
+import statistics
 import sys
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
@@ -72,29 +73,32 @@ def profile(run):
     }
 
 
+def goal_rows(traj, goals):
+    """Each goals.csv row as (index, row, new, k): new when it lies more than 0.3 m from the goal
+    before it (a re-sent goal is not a new choice), k the trajectory sample at its time."""
+    tt = [r["t"] for r in traj]
+    last = None
+    for i, g in enumerate(goals):
+        p = (g["x"], g["y"], g["z"])
+        new = last is None or math.dist(p, last) > 0.3
+        if new:
+            last = p
+        yield i, g, new, max(0, min(len(traj) - 1, bisect.bisect_left(tt, g["t"])))
+
+
 def off_velocity(traj, goals):
     """Median angle (degrees) between the horizontal velocity and the line to each new goal set
     at more than SLOW m/s; None when there is none."""
-    tt = [r["t"] for r in traj]
     angles = []
-    last = None
-    for g in goals:
-        p = (g["x"], g["y"], g["z"])
-        if last is not None and math.dist(p, last) <= 0.3:
-            continue
-        last = p
-        k = max(0, min(len(traj) - 1, bisect.bisect_left(tt, g["t"])))
+    for _, g, new, k in goal_rows(traj, goals):
         v = (traj[k]["vx"], traj[k]["vy"])
         d = (g["x"] - traj[k]["x"], g["y"] - traj[k]["y"])
-        if math.hypot(*v) <= SLOW or math.hypot(*d) < 1e-6:
+        speed, dist = math.hypot(*v), math.hypot(*d)
+        if not new or speed <= SLOW or dist < 1e-6:
             continue
-        cos = (v[0] * d[0] + v[1] * d[1]) / (math.hypot(*v) * math.hypot(*d))
+        cos = (v[0] * d[0] + v[1] * d[1]) / (speed * dist)
         angles.append(math.degrees(math.acos(max(-1.0, min(1.0, cos)))))
-    if not angles:
-        return None
-    angles.sort()
-    n = len(angles)
-    return angles[n // 2] if n % 2 else 0.5 * (angles[n // 2 - 1] + angles[n // 2])
+    return statistics.median(angles) if angles else None
 
 
 def stop_causes(goals):
@@ -116,21 +120,15 @@ def passed_share(goals):
 def detour_stats(traj, goals, run):
     if goals and ("path_m" not in goals[0] or "hint" not in goals[0]):
         return {"detours": None, "excess": None, "blocked": None}
-    tt = [r["t"] for r in traj]
     out = {"detours": 0, "excess": 0.0, "blocked": 0}
-    last = None
-    for i, g in enumerate(goals):
+    for i, g, new, k in goal_rows(traj, goals):
         try:
             built, length, hint = int(g["built"]), float(g["path_m"]), int(g["hint"])
         except (TypeError, ValueError):
             raise SystemExit(f"{run}/goals.csv: row {i + 2}: built, path_m or hint not a number")
+        if not new or not built:
+            continue
         p = (g["x"], g["y"], g["z"])
-        if last is not None and math.dist(p, last) <= 0.3:
-            continue
-        last = p
-        if not built:
-            continue
-        k = max(0, min(len(traj) - 1, bisect.bisect_left(tt, g["t"])))
         straight = math.dist(p, (traj[k]["x"], traj[k]["y"], traj[k]["z"]))
         out["blocked"] += hint == -1
         if length - straight > DETOUR:
